@@ -1,0 +1,241 @@
+"""The occupancy grid and its coordinates (ALGORITHM.md §1, paper §2.1, Eq. 1).
+
+A cell is ``(x, y)``: ``x`` the column counted from the left, ``y`` the row
+counted from the bottom (the paper's Fig. 4 puts the origin at the lower left).
+The occupancy array is indexed ``[y, x]``, so row 0 is the *bottom* row. The
+centre of cell ``(x, y)`` is at ``((x + 0.5)·res, (y + 0.5)·res)`` metres.
+Outside the map counts as obstacle.
+
+This module does no I/O: file formats live in ``maps/``.
+
+References
+----------
+Processes 2024, 12(5), 855, §2.1, Eq. 1. DOI: 10.3390/pr12050855
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable
+from dataclasses import dataclass, field
+
+import numpy as np
+import numpy.typing as npt
+
+from planner.errors import InvalidCell, InvalidGrid, InvalidParameter
+
+Cell = tuple[int, int]
+"""A grid cell ``(x, y)`` in cell units, origin at the lower left."""
+
+Point = tuple[float, float]
+"""A world point ``(x, y)`` in metres, origin at the lower-left corner of the map."""
+
+BoolArray = npt.NDArray[np.bool_]
+
+
+def _as_bool_array(name: str, value: object, shape: tuple[int, int] | None = None) -> BoolArray:
+    array = np.asarray(value)
+    if array.ndim != 2:
+        raise InvalidGrid(
+            f"{name} must be a 2-D array indexed [y, x]; got {array.ndim} dimension(s) "
+            f"with shape {array.shape}. Pass a (height, width) array."
+        )
+    if array.size == 0:
+        raise InvalidGrid(
+            f"{name} is empty (shape {array.shape}); a map needs at least one cell."
+        )
+    if array.dtype != np.bool_:
+        if array.dtype.kind in "iu" and np.isin(array, (0, 1)).all():
+            array = array.astype(np.bool_)
+        else:
+            raise InvalidGrid(
+                f"{name} must be boolean (True = obstacle) or hold only 0 and 1; got dtype "
+                f"{array.dtype}. Convert it with `array > threshold` first."
+            )
+    if shape is not None and array.shape != shape:
+        raise InvalidGrid(f"{name} has shape {array.shape}, but the occupancy has shape {shape}.")
+    frozen = np.array(array, dtype=np.bool_, copy=True)
+    frozen.setflags(write=False)
+    return frozen
+
+
+@dataclass(frozen=True, eq=False)
+class GridMap:
+    """A boolean occupancy grid with square cells.
+
+    Parameters
+    ----------
+    occupancy : array_like of bool, shape (height, width)
+        ``True`` where a cell is an obstacle. Indexed ``[y, x]`` with row 0 at
+        the bottom (ALGORITHM.md §1). Integer arrays of 0/1 are accepted. The
+        grid keeps a read-only copy.
+    resolution : float, optional
+        Side of one cell in metres (the paper: 1 m). Must be finite and > 0.
+    inflated : array_like of bool, shape (height, width), optional
+        Cells that are blocked only because they lie within a robot's radius of
+        an obstacle (see ``maps.inflate``). The planner treats them as
+        obstacles; a viewer may draw them differently. Defaults to none.
+
+    Raises
+    ------
+    InvalidGrid
+        The occupancy is empty, not 2-D, or not boolean; ``inflated`` has a
+        different shape.
+    InvalidParameter
+        ``resolution`` is not a finite positive number.
+
+    Examples
+    --------
+    >>> grid = GridMap([[False, True], [False, False]])
+    >>> grid.width, grid.height
+    (2, 2)
+    >>> grid.is_free((1, 0))  # row 0 is the bottom row
+    False
+    >>> grid.cell_center((1, 1))
+    (1.5, 1.5)
+    """
+
+    occupancy: BoolArray
+    resolution: float = 1.0
+    inflated: BoolArray | None = field(default=None, kw_only=True)
+
+    def __post_init__(self) -> None:
+        occupancy = _as_bool_array("occupancy", self.occupancy)
+        object.__setattr__(self, "occupancy", occupancy)
+        try:
+            resolution = float(self.resolution)
+        except (TypeError, ValueError):
+            raise InvalidParameter(
+                f"resolution must be a number of metres per cell; got {self.resolution!r}."
+            ) from None
+        if not math.isfinite(resolution) or resolution <= 0:
+            raise InvalidParameter(
+                f"resolution must be a finite number of metres > 0; got {self.resolution!r}."
+            )
+        object.__setattr__(self, "resolution", resolution)
+        if self.inflated is not None:
+            inflated = _as_bool_array("inflated", self.inflated, occupancy.shape)
+            inflated = inflated & ~occupancy
+            inflated.setflags(write=False)
+            object.__setattr__(self, "inflated", inflated if inflated.any() else None)
+        blocked = occupancy if self.inflated is None else (occupancy | self.inflated)
+        blocked.setflags(write=False)
+        object.__setattr__(self, "_blocked", blocked)
+
+    # -- shape ------------------------------------------------------------------
+    @property
+    def width(self) -> int:
+        """Number of columns (cells along x)."""
+        return int(self.occupancy.shape[1])
+
+    @property
+    def height(self) -> int:
+        """Number of rows (cells along y)."""
+        return int(self.occupancy.shape[0])
+
+    @property
+    def shape(self) -> tuple[int, int]:
+        """``(height, width)``, the shape of the arrays."""
+        return (self.height, self.width)
+
+    @property
+    def blocked(self) -> BoolArray:
+        """What the planner cannot enter: obstacles plus inflated cells, ``[y, x]``."""
+        blocked: BoolArray = object.__getattribute__(self, "_blocked")
+        return blocked
+
+    @property
+    def robot_radius(self) -> float:
+        """``r = res / √2`` in metres: the circle around one cell (paper Eq. 13)."""
+        return self.resolution / math.sqrt(2.0)
+
+    # -- cells ------------------------------------------------------------------
+    def in_bounds(self, cell: Cell) -> bool:
+        """Whether ``cell`` lies on the map."""
+        x, y = cell
+        return 0 <= x < self.width and 0 <= y < self.height
+
+    def is_free(self, cell: Cell) -> bool:
+        """Whether ``cell`` is on the map and neither an obstacle nor inflated."""
+        return self.in_bounds(cell) and not bool(self.blocked[cell[1], cell[0]])
+
+    def cell_center(self, cell: Cell) -> Point:
+        """World coordinates (metres) of the centre of ``cell``."""
+        return ((cell[0] + 0.5) * self.resolution, (cell[1] + 0.5) * self.resolution)
+
+    def world_to_cell(self, point: Point) -> Cell:
+        """The cell that contains the world point ``point`` (metres); may be off the map."""
+        return (
+            int(math.floor(point[0] / self.resolution)),
+            int(math.floor(point[1] / self.resolution)),
+        )
+
+    def obstacle_count(self) -> int:
+        """Number of blocked cells (obstacles plus inflated)."""
+        return int(self.blocked.sum())
+
+    # -- edits return new grids (the grid itself is immutable) -------------------
+    def with_cells(self, cells: Iterable[Cell], blocked: bool) -> GridMap:
+        """A copy with ``cells`` set to obstacle (``blocked=True``) or free.
+
+        Cells off the map are ignored. Inflation is dropped from edited cells
+        only; re-run ``maps.inflate`` to recompute it.
+        """
+        occupancy = self.occupancy.copy()
+        inflated = None if self.inflated is None else self.inflated.copy()
+        for x, y in cells:
+            if 0 <= x < self.width and 0 <= y < self.height:
+                occupancy[y, x] = blocked
+                if inflated is not None:
+                    inflated[y, x] = False
+        return GridMap(occupancy, self.resolution, inflated=inflated)
+
+    def with_occupancy(self, occupancy: npt.ArrayLike) -> GridMap:
+        """A copy with a new occupancy array of the same shape, same resolution, no inflation."""
+        return GridMap(_as_bool_array("occupancy", occupancy, self.shape), self.resolution)
+
+    # -- value semantics ----------------------------------------------------------
+    def __eq__(self, other: object) -> bool:
+        if not isinstance(other, GridMap):
+            return NotImplemented
+        if self.shape != other.shape or self.resolution != other.resolution:
+            return False
+        if not np.array_equal(self.occupancy, other.occupancy):
+            return False
+        mine = self.inflated if self.inflated is not None else np.zeros(self.shape, bool)
+        theirs = other.inflated if other.inflated is not None else np.zeros(other.shape, bool)
+        return bool(np.array_equal(mine, theirs))
+
+    def __hash__(self) -> int:
+        return hash((self.shape, self.resolution, self.occupancy.tobytes()))
+
+    def __repr__(self) -> str:
+        inflated = 0 if self.inflated is None else int(self.inflated.sum())
+        return (
+            f"GridMap({self.width}×{self.height}, resolution={self.resolution} m, "
+            f"obstacles={int(self.occupancy.sum())}, inflated={inflated})"
+        )
+
+
+def as_cell(value: object, role: str = "cell") -> Cell:
+    """Normalise ``value`` to a ``(x, y)`` tuple of ints, or raise :class:`InvalidCell`.
+
+    ``role`` names the cell in the message ("start", "goal").
+    """
+    try:
+        x, y = value  # type: ignore[misc]
+    except (TypeError, ValueError):
+        raise InvalidCell(
+            f"{role} must be a pair of integers (x, y); got {value!r}."
+        ) from None
+    cell = []
+    for part in (x, y):
+        if isinstance(part, (bool, np.bool_)):
+            raise InvalidCell(f"{role} must be a pair of integers (x, y); got {value!r}.")
+        if isinstance(part, (int, np.integer)):
+            cell.append(int(part))
+        elif isinstance(part, (float, np.floating)) and float(part).is_integer():
+            cell.append(int(part))
+        else:
+            raise InvalidCell(f"{role} must be a pair of integers (x, y); got {value!r}.")
+    return (cell[0], cell[1])
