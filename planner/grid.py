@@ -41,9 +41,7 @@ def _as_bool_array(name: str, value: object, shape: tuple[int, int] | None = Non
             f"with shape {array.shape}. Pass a (height, width) array."
         )
     if array.size == 0:
-        raise InvalidGrid(
-            f"{name} is empty (shape {array.shape}); a map needs at least one cell."
-        )
+        raise InvalidGrid(f"{name} is empty (shape {array.shape}); a map needs at least one cell.")
     if array.dtype != np.bool_:
         if array.dtype.kind in "iu" and np.isin(array, (0, 1)).all():
             array = array.astype(np.bool_)
@@ -166,8 +164,8 @@ class GridMap:
     def world_to_cell(self, point: Point) -> Cell:
         """The cell that contains the world point ``point`` (metres); may be off the map."""
         return (
-            int(math.floor(point[0] / self.resolution)),
-            int(math.floor(point[1] / self.resolution)),
+            math.floor(point[0] / self.resolution),
+            math.floor(point[1] / self.resolution),
         )
 
     def obstacle_count(self) -> int:
@@ -223,19 +221,18 @@ def as_cell(value: object, role: str = "cell") -> Cell:
     ``role`` names the cell in the message ("start", "goal").
     """
     try:
-        x, y = value  # type: ignore[misc]
-    except (TypeError, ValueError):
-        raise InvalidCell(
-            f"{role} must be a pair of integers (x, y); got {value!r}."
-        ) from None
-    cell = []
-    for part in (x, y):
+        parts: tuple[object, ...] = tuple(value)  # type: ignore[arg-type]
+    except TypeError:
+        parts = ()
+    if len(parts) != 2:
+        raise InvalidCell(f"{role} must be a pair of integers (x, y); got {value!r}.")
+    cell: list[int] = []
+    for part in parts:
         if isinstance(part, (bool, np.bool_)):
             raise InvalidCell(f"{role} must be a pair of integers (x, y); got {value!r}.")
-        if isinstance(part, (int, np.integer)):
-            cell.append(int(part))
-        elif isinstance(part, (float, np.floating)) and float(part).is_integer():
-            cell.append(int(part))
+        is_whole_float = isinstance(part, (float, np.floating)) and float(part).is_integer()
+        if isinstance(part, (int, np.integer)) or is_whole_float:
+            cell.append(int(part))  # type: ignore[call-overload]
         else:
             raise InvalidCell(f"{role} must be a pair of integers (x, y); got {value!r}.")
     return (cell[0], cell[1])

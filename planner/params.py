@@ -87,7 +87,9 @@ class ParamInfo:
         self.check_bounds(number, algorithm)
         return number
 
-    def check_bounds(self, number: float, algorithm: str = "", minimum: float | None = None) -> None:
+    def check_bounds(
+        self, number: float, algorithm: str = "", minimum: float | None = None
+    ) -> None:
         """Raise ``InvalidParameter`` if ``number`` is outside the declared (or given) bounds."""
         where = f" for {algorithm}" if algorithm else ""
         low = self.minimum if minimum is None else minimum

@@ -1,0 +1,1 @@
+"""maps: map formats, the paper's experiment maps and generators (being built)."""

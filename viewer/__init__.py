@@ -1,0 +1,1 @@
+"""viewer: the browser debugger (being built)."""
