@@ -77,6 +77,13 @@ class SearchRecord:
         Order in which the cell was closed, from 0; -1 if never closed.
     state : ndarray of uint8, shape (H, W)
         ``UNREACHED``, ``OPEN`` or ``CLOSED``.
+    opened_at : ndarray of int32, shape (H, W)
+        Index of the expansion whose children first put the cell in OPEN; -1 for
+        S (opened before any expansion) and for unreached cells (tell them apart
+        by ``state``). With ``expansion_index`` it gives the OPEN and CLOSED sets
+        after any number ``t`` of expansions without replaying events:
+        closed = ``0 <= expansion_index < t``, open = reached, opened before
+        ``t`` (``opened_at < t``) and not closed.
     expansion_order : ndarray of int32, shape (E, 2)
         The closed cells ``(x, y)`` in expansion order.
     """
@@ -88,6 +95,7 @@ class SearchRecord:
     expansion_index: npt.NDArray[np.int32]
     state: npt.NDArray[np.uint8]
     expansion_order: npt.NDArray[np.int32]
+    opened_at: npt.NDArray[np.int32]
 
     @classmethod
     def empty(cls, shape: tuple[int, int]) -> SearchRecord:
@@ -100,6 +108,7 @@ class SearchRecord:
             expansion_index=np.full(shape, -1, dtype=np.int32),
             state=np.zeros(shape, dtype=np.uint8),
             expansion_order=np.zeros((0, 2), dtype=np.int32),
+            opened_at=np.full(shape, -1, dtype=np.int32),
         )
 
     @classmethod
@@ -107,7 +116,10 @@ class SearchRecord:
         """Fold search events into a record (events of other kinds are ignored)."""
         record = cls.empty(shape)
         order: list[Cell] = []
+        current_expansion = -1
         for event in events:
+            if isinstance(event, NodeOpened):
+                record.opened_at[event.cell[1], event.cell[0]] = current_expansion
             if isinstance(event, (NodeOpened, NodeImproved)):
                 x, y = event.cell
                 record.g[y, x] = event.g
@@ -123,6 +135,7 @@ class SearchRecord:
                 record.parent[y, x] = event.parent if event.parent is not None else (-1, -1)
                 record.state[y, x] = CLOSED
                 record.expansion_index[y, x] = event.index
+                current_expansion = event.index
                 order.append(event.cell)
         expansion_order = np.array(order, dtype=np.int32).reshape(-1, 2)
         return cls(
@@ -133,7 +146,15 @@ class SearchRecord:
             expansion_index=record.expansion_index,
             state=record.state,
             expansion_order=expansion_order,
+            opened_at=record.opened_at,
         )
+
+    def sets_after(self, t: int) -> tuple[npt.NDArray[np.bool_], npt.NDArray[np.bool_]]:
+        """The ``(open, closed)`` masks ``[y, x]`` after the first ``t`` expansions."""
+        closed = (self.expansion_index >= 0) & (self.expansion_index < t)
+        reached = self.state != UNREACHED
+        opened = reached & (self.opened_at < t)
+        return opened & ~closed, closed
 
     def parent_chain(self, cell: Cell) -> list[Cell]:
         """The cells from ``cell`` back to S by parent links (``cell`` first)."""
