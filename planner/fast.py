@@ -1,0 +1,397 @@
+"""Python wrappers over the compiled kernels of :mod:`planner.kernel`.
+
+``planner.plan(..., engine="kernel")`` calls these. Each wrapper checks what
+the kernel cannot (names, shapes, ranges), flattens the grid to arrays, runs
+the kernel and turns its arrays back into the planner's types: a
+:class:`KernelSearch` with a :class:`~planner.result.SearchRecord` that equals
+``SearchRecord.from_events`` of the reference generator on the same query
+(expansion order, parents and state exactly; ``g``, ``h`` and ``f`` too, since
+the kernel does the same float operations in the same order).
+
+Compilation is cached on disk (``cache=True``); :func:`warm_up` compiles (or
+loads) every kernel on a tiny grid and says how long that took, so callers
+can report compile time apart from query time.
+
+References
+----------
+Processes 2024, 12(5), 855, §2.2, §3.2–3.5. DOI: 10.3390/pr12050855
+"""
+
+from __future__ import annotations
+
+import math
+import time
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from planner import kernel as _k
+from planner.errors import (
+    GoalBlocked,
+    GoalOutOfBounds,
+    InvalidParameter,
+    StartBlocked,
+    StartOutOfBounds,
+)
+from planner.events import SearchStatus
+from planner.grid import Cell, GridMap, Point
+from planner.result import SearchRecord
+
+HEURISTIC_CODES: dict[str, int] = {
+    "zero": _k.H_ZERO,
+    "euclidean": _k.H_EUCLIDEAN,
+    "manhattan": _k.H_MANHATTAN,
+    "chebyshev": _k.H_CHEBYSHEV,
+    "octile": _k.H_OCTILE,
+}
+"""The built-in heuristics the kernel knows, by name (a callable needs the generator)."""
+
+_STATUS = {
+    _k.ST_FOUND: SearchStatus.FOUND,
+    _k.ST_NO_PATH: SearchStatus.NO_PATH,
+    _k.ST_STOPPED: SearchStatus.STOPPED,
+}
+
+# A 1×1 stand-in for the per-node weight array when w is one float: the kernel
+# always takes an array, so it compiles once for both cases.
+_NO_WEIGHT_GRID = np.zeros((1, 1), dtype=np.float64)
+_NO_WEIGHT_GRID.setflags(write=False)
+
+
+@dataclass(frozen=True)
+class KernelSearch:
+    """What a compiled grid search returns.
+
+    Attributes
+    ----------
+    status : SearchStatus
+        FOUND, NO_PATH or STOPPED.
+    raw_path : tuple of Cell
+        The grid path S..G from parent links; empty unless FOUND.
+    expanded : int
+        Nodes closed (the paper's search space).
+    generated : int
+        Distinct nodes ever put in OPEN (S included).
+    record : SearchRecord or None
+        The per-node arrays, equal to ``SearchRecord.from_events`` of the
+        generator; None when ``want_record=False``.
+    """
+
+    status: SearchStatus
+    raw_path: tuple[Cell, ...]
+    expanded: int
+    generated: int
+    record: SearchRecord | None
+
+
+def kernel_available() -> bool:
+    """Whether the compiled kernels can run here (numba imports).
+
+    With ``NUMBA_DISABLE_JIT=1`` the kernels still run, as plain Python (slowly).
+    """
+    try:
+        import numba  # noqa: F401
+    except ImportError:  # pragma: no cover - numba is a hard dependency
+        return False
+    return True
+
+
+def _read_only(array: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
+    # One array type (read-only, C order) for every call, so numba compiles
+    # and caches a single specialisation of each kernel.
+    view = np.ascontiguousarray(array, dtype=np.float64).view()
+    view.setflags(write=False)
+    return view
+
+
+def _blocked(grid: GridMap) -> npt.NDArray[np.bool_]:
+    view = np.ascontiguousarray(grid.blocked).view()
+    view.setflags(write=False)
+    return view
+
+
+def _check_query(grid: GridMap, start: Cell, goal: Cell) -> None:
+    for cell, role, out, blocked in (
+        (start, "start", StartOutOfBounds, StartBlocked),
+        (goal, "goal", GoalOutOfBounds, GoalBlocked),
+    ):
+        if not grid.in_bounds(cell):
+            raise out(
+                f"{role} {cell} is off the {grid.width}×{grid.height} map; "
+                f"x must be in 0..{grid.width - 1} and y in 0..{grid.height - 1}."
+            )
+        if not grid.is_free(cell):
+            raise blocked(f"{role} {cell} is an obstacle (or inflated); pick a free cell.")
+
+
+def _heuristic_code(heuristic: object) -> int:
+    if not isinstance(heuristic, str) or heuristic not in HEURISTIC_CODES:
+        raise InvalidParameter(
+            f"the kernel takes heuristic in {', '.join(HEURISTIC_CODES)}; got {heuristic!r}. "
+            "A callable heuristic runs on the reference engine (engine='reference')."
+        )
+    return HEURISTIC_CODES[heuristic]
+
+
+def _max_expansions(max_expansions: int | None) -> int:
+    if max_expansions is None:
+        return -1
+    if isinstance(max_expansions, bool) or not isinstance(max_expansions, (int, np.integer)):
+        raise InvalidParameter(
+            f"max_expansions must be a whole number ≥ 0 or None; got {max_expansions!r}."
+        )
+    if max_expansions < 0:
+        raise InvalidParameter(
+            f"max_expansions={max_expansions} must be ≥ 0; pass 0 or more, or None for no limit."
+        )
+    return int(max_expansions)
+
+
+def _weight_args(
+    grid: GridMap, weight: float | npt.NDArray[np.float64]
+) -> tuple[float, npt.NDArray[np.float64], bool]:
+    if isinstance(weight, np.ndarray):
+        if weight.shape != grid.shape:
+            raise InvalidParameter(
+                f"the per-node weight array has shape {weight.shape}; it must match the "
+                f"map's (height, width) = {grid.shape}."
+            )
+        if not np.isfinite(weight).all():
+            raise InvalidParameter(
+                "the per-node weight array holds non-finite values; every w must be finite."
+            )
+        return 1.0, _read_only(weight), True
+    if isinstance(weight, bool) or not isinstance(weight, (int, float, np.floating, np.integer)):
+        raise InvalidParameter(f"weight must be a number or an (H, W) array; got {weight!r}.")
+    value = float(weight)
+    if not math.isfinite(value) or value < 0:
+        raise InvalidParameter(f"weight={value!r} must be finite and ≥ 0.")
+    return value, _NO_WEIGHT_GRID, False
+
+
+def _cells(flat: npt.NDArray[np.int64], width: int) -> tuple[Cell, ...]:
+    return tuple((int(i % width), int(i // width)) for i in flat)
+
+
+def _record(
+    shape: tuple[int, int],
+    g: npt.NDArray[np.float64],
+    parent: npt.NDArray[np.int32],
+    state: npt.NDArray[np.uint8],
+    h: npt.NDArray[np.float64],
+    f: npt.NDArray[np.float64],
+    index: npt.NDArray[np.int32],
+    opened: npt.NDArray[np.int32],
+    order: npt.NDArray[np.int32],
+) -> SearchRecord:
+    height, width = shape
+    parent_xy = np.full((height, width, 2), -1, dtype=np.int32)
+    has_parent = parent >= 0
+    parent_xy.reshape(-1, 2)[has_parent, 0] = parent[has_parent] % width
+    parent_xy.reshape(-1, 2)[has_parent, 1] = parent[has_parent] // width
+    order_xy = np.empty((order.shape[0], 2), dtype=np.int32)
+    order_xy[:, 0] = order % width
+    order_xy[:, 1] = order // width
+    return SearchRecord(
+        g=g.reshape(shape),
+        h=h.reshape(shape),
+        f=f.reshape(shape),
+        parent=parent_xy,
+        expansion_index=index.reshape(shape),
+        state=state.reshape(shape),
+        expansion_order=order_xy,
+        opened_at=opened.reshape(shape),
+    )
+
+
+def _run_best_first(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    heuristic: str,
+    weight: float | npt.NDArray[np.float64],
+    corner_cutting: bool,
+    max_expansions: int | None,
+    want_record: bool,
+    want_trace: bool,
+) -> tuple:  # type: ignore[type-arg]
+    start = (int(start[0]), int(start[1]))
+    goal = (int(goal[0]), int(goal[1]))
+    _check_query(grid, start, goal)
+    code = _heuristic_code(heuristic)
+    w, w_grid, use_grid = _weight_args(grid, weight)
+    return _k.best_first(
+        _blocked(grid),
+        start[0],
+        start[1],
+        goal[0],
+        goal[1],
+        float(grid.resolution),
+        code,
+        w,
+        w_grid,
+        use_grid,
+        bool(corner_cutting),
+        _max_expansions(max_expansions),
+        bool(want_record),
+        bool(want_trace),
+    )
+
+
+def kernel_best_first(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    *,
+    heuristic: str,
+    weight: float | npt.NDArray[np.float64],
+    corner_cutting: bool,
+    max_expansions: int | None,
+    want_record: bool,
+) -> KernelSearch:
+    """Dijkstra, A* or IA*, compiled: the generator's search, same result.
+
+    Parameters
+    ----------
+    grid : GridMap
+        The map; blocked cells (obstacles and inflation) cannot be entered.
+    start, goal : Cell
+        ``(x, y)`` cells on the map and free.
+    heuristic : {"zero", "euclidean", "manhattan", "chebyshev", "octile"}
+        The heuristic in metres (``"zero"`` is Dijkstra).
+    weight : float or ndarray of float64, shape (H, W)
+        ``w`` of Eq. 9 (``1 − ln P``, computed in Python), or the per-node
+        array of ``planner.obstacle_rate`` (read at the child's cell).
+    corner_cutting : bool
+        True: a diagonal needs only its target free (the paper's traditional
+        A*). False: both cardinal cells beside it too (Fig. 7).
+    max_expansions : int or None
+        Stop (STOPPED) once this many nodes were expanded.
+    want_record : bool
+        Build the per-node :class:`SearchRecord`; False skips its arrays.
+
+    Returns
+    -------
+    KernelSearch
+        Status, raw path, counts and (optionally) the record.
+
+    Raises
+    ------
+    StartOutOfBounds, GoalOutOfBounds
+        A cell is off the map.
+    StartBlocked, GoalBlocked
+        A cell is blocked.
+    InvalidParameter
+        An unknown heuristic name (or a callable), a weight array of the wrong
+        shape or with non-finite values, a negative weight or ``max_expansions``.
+
+    Examples
+    --------
+    >>> grid = GridMap([[False, False, False], [False, True, False], [False, False, False]])
+    >>> found = kernel_best_first(grid, (0, 0), (2, 2), heuristic="euclidean", weight=1.0,
+    ...                           corner_cutting=False, max_expansions=None, want_record=False)
+    >>> found.status.value, len(found.raw_path)
+    ('found', 5)
+    """
+    out = _run_best_first(
+        grid, start, goal, heuristic, weight, corner_cutting, max_expansions, want_record, False
+    )
+    status, expanded, generated, path, g, parent, state, h, f, index, opened, order = out[:12]
+    record = (
+        _record(grid.shape, g, parent, state, h, f, index, opened, order) if want_record else None
+    )
+    return KernelSearch(
+        status=_STATUS[int(status)],
+        raw_path=_cells(path, grid.width),
+        expanded=int(expanded),
+        generated=int(generated),
+        record=record,
+    )
+
+
+def kernel_trace_best_first(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    *,
+    heuristic: str,
+    weight: float | npt.NDArray[np.float64],
+    corner_cutting: bool,
+    max_expansions: int | None,
+    want_record: bool = False,
+) -> list[tuple[object, ...]]:
+    """The kernel's opened/improved/expanded events, in order, as plain tuples (for tests).
+
+    Same arguments as :func:`kernel_best_first`. The tuples are::
+
+        ("opened", cell, g, h, f, parent)            # parent None for S
+        ("improved", cell, g, h, f, parent, old_g)
+        ("expanded", cell, g, h, f, parent, index, open_size)
+
+    the fields of ``NodeOpened``, ``NodeImproved`` and ``NodeExpanded`` in
+    their declared order. The log holds up to ``9·H·W + 1`` events, so keep
+    the grid small.
+    """
+    out = _run_best_first(
+        grid, start, goal, heuristic, weight, corner_cutting, max_expansions, want_record, True
+    )
+    kinds, nodes, gs, hs, fs, parents, old_gs, indices, opens = out[12:]
+    width = grid.width
+
+    def cell(i: int) -> Cell | None:
+        return None if i < 0 else (int(i % width), int(i // width))
+
+    events: list[tuple[object, ...]] = []
+    for e in range(kinds.shape[0]):
+        kind = int(kinds[e])
+        common = (cell(int(nodes[e])), float(gs[e]), float(hs[e]), float(fs[e]))
+        if kind == _k.EV_OPENED:
+            events.append(("opened", *common, cell(int(parents[e]))))
+        elif kind == _k.EV_IMPROVED:
+            events.append(("improved", *common, cell(int(parents[e])), float(old_gs[e])))
+        else:
+            events.append(
+                ("expanded", *common, cell(int(parents[e])), int(indices[e]), int(opens[e]))
+            )
+    return events
+
+
+def warm_up() -> float:
+    """Compile (or load from the cache) every kernel on a tiny grid; returns the seconds taken."""
+    began = time.perf_counter()
+    grid = GridMap(np.array([[False, False, False], [False, True, False], [False, False, False]]))
+    weights = np.ones(grid.shape)
+    for w in (1.0, weights):
+        kernel_best_first(
+            grid,
+            (0, 0),
+            (2, 2),
+            heuristic="euclidean",
+            weight=w,
+            corner_cutting=False,
+            max_expansions=None,
+            want_record=True,
+        )
+        kernel_trace_best_first(
+            grid,
+            (0, 0),
+            (2, 2),
+            heuristic="octile",
+            weight=w,
+            corner_cutting=True,
+            max_expansions=3,
+        )
+    return time.perf_counter() - began
+
+
+__all__ = [
+    "HEURISTIC_CODES",
+    "KernelSearch",
+    "kernel_available",
+    "kernel_best_first",
+    "kernel_trace_best_first",
+    "warm_up",
+]
+
+_ = Point  # re-exported type used by kernel_smooth's signature (added with smoothing)

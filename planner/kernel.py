@@ -1,0 +1,386 @@
+"""Compiled kernels of the planner: ``@njit`` functions, arrays in and arrays out.
+
+Every function here does *exactly* what the reference generator does
+(``docs/ARCHITECTURE.md``, "Search semantics" and "Smoothing"), only compiled:
+the same move order, the same float operations in the same order (so ``g`` and
+``f`` are bit-identical), the same tie-break and the same safety rule. The
+Python wrappers that validate input and build results live in
+:mod:`planner.fast`; nothing here checks user input.
+
+Conventions shared by all kernels:
+
+* cells are flattened to ``i = y * W + x`` (arrays are indexed ``[y, x]`` with
+  row 0 at the bottom, ALGORITHM.md §1);
+* the move table is the paper's numbering 1..8 (ALGORITHM.md §5): upper-left,
+  up, upper-right, right, lower-right, down, lower-left, left;
+* the heap key is ``(f, -g, seq)`` (ALGORITHM.md §2): ties in ``f`` prefer the
+  larger ``g``, then the earlier push; ``seq`` counts every push;
+* no ``fastmath``: reassociating ``g + w * h`` or contracting it to an FMA
+  could change a last bit and flip a tie, so both engines would disagree.
+
+References
+----------
+Processes 2024, 12(5), 855, §2.2, §3.2–3.5. DOI: 10.3390/pr12050855
+A. Nash, K. Daniel, S. Koenig, A. Felner, "Theta*: Any-Angle Path Planning on
+Grids", AAAI 2007.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+SQRT2 = math.sqrt(2.0)
+"""The diagonal factor, the same constant as the generator's."""
+
+# Move table in the paper's order 1..8 (ALGORITHM.md §5): the order children are generated in.
+MOVE_DX = np.array([-1, 0, 1, 1, 1, 0, -1, -1], dtype=np.int64)
+MOVE_DY = np.array([1, 1, 1, 0, -1, -1, -1, 0], dtype=np.int64)
+
+# Heuristic codes; planner.fast maps the names to these.
+H_ZERO = 0
+H_EUCLIDEAN = 1
+H_MANHATTAN = 2
+H_CHEBYSHEV = 3
+H_OCTILE = 4
+
+# Outcome codes; planner.fast maps them to SearchStatus.
+ST_FOUND = 0
+ST_NO_PATH = 1
+ST_STOPPED = 2
+
+# Per-cell states, the values of planner.result.UNREACHED / OPEN / CLOSED.
+S_UNREACHED = 0
+S_OPEN = 1
+S_CLOSED = 2
+
+# Trace event kinds (kernel_trace_best_first turns them into tuples).
+EV_OPENED = 0
+EV_IMPROVED = 1
+EV_EXPANDED = 2
+
+
+@njit(cache=True)
+def heuristic_m(code: int, x: int, y: int, gx: int, gy: int, res: float) -> float:
+    """Heuristic from ``(x, y)`` to ``(gx, gy)`` in metres, the generator's formulas.
+
+    The integer parts (``dx*dx + dy*dy``, ``|dx| + |dy|``, ``max``) are exact
+    ints, as in Python, and are converted to float at the same place.
+    """
+    dx = abs(x - gx)
+    dy = abs(y - gy)
+    if code == H_EUCLIDEAN:
+        return res * math.sqrt(dx * dx + dy * dy)
+    if code == H_MANHATTAN:
+        return res * (dx + dy)
+    if code == H_CHEBYSHEV:
+        return res * max(dx, dy)
+    if code == H_OCTILE:
+        return res * (max(dx, dy) + (SQRT2 - 1.0) * min(dx, dy))
+    return 0.0
+
+
+@njit(cache=True)
+def _before(f1: float, g1: float, s1: int, f2: float, g2: float, s2: int) -> bool:
+    """Whether key ``(f1, -g1, s1)`` sorts before ``(f2, -g2, s2)`` (ALGORITHM.md §2)."""
+    if f1 != f2:
+        return f1 < f2
+    if g1 != g2:
+        return g1 > g2
+    return s1 < s2
+
+
+@njit(cache=True)
+def _sift_up(hf: np.ndarray, hg: np.ndarray, hs: np.ndarray, hn: np.ndarray, pos: int) -> None:
+    f, g, s, n = hf[pos], hg[pos], hs[pos], hn[pos]
+    while pos > 0:
+        up = (pos - 1) >> 1
+        if _before(f, g, s, hf[up], hg[up], hs[up]):
+            hf[pos], hg[pos], hs[pos], hn[pos] = hf[up], hg[up], hs[up], hn[up]
+            pos = up
+        else:
+            break
+    hf[pos], hg[pos], hs[pos], hn[pos] = f, g, s, n
+
+
+@njit(cache=True)
+def _sift_down(hf: np.ndarray, hg: np.ndarray, hs: np.ndarray, hn: np.ndarray, size: int) -> None:
+    f, g, s, n = hf[0], hg[0], hs[0], hn[0]
+    pos = 0
+    while True:
+        child = 2 * pos + 1
+        if child >= size:
+            break
+        right = child + 1
+        if right < size and _before(
+            hf[right], hg[right], hs[right], hf[child], hg[child], hs[child]
+        ):
+            child = right
+        if _before(hf[child], hg[child], hs[child], f, g, s):
+            hf[pos], hg[pos], hs[pos], hn[pos] = hf[child], hg[child], hs[child], hn[child]
+            pos = child
+        else:
+            break
+    hf[pos], hg[pos], hs[pos], hn[pos] = f, g, s, n
+
+
+@njit(cache=True)
+def _grow_f(a: np.ndarray) -> np.ndarray:
+    b = np.empty(2 * a.shape[0], dtype=a.dtype)
+    b[: a.shape[0]] = a
+    return b
+
+
+@njit(cache=True)
+def best_first(
+    blocked: np.ndarray,
+    sx: int,
+    sy: int,
+    gx: int,
+    gy: int,
+    res: float,
+    hcode: int,
+    weight: float,
+    weight_grid: np.ndarray,
+    use_weight_grid: bool,
+    corner_cutting: bool,
+    max_expansions: int,
+    want_record: bool,
+    want_trace: bool,
+) -> tuple:  # type: ignore[type-arg]
+    """Best-first grid search (Dijkstra, A*, IA*): the generator's loop, compiled.
+
+    Parameters
+    ----------
+    blocked : ndarray of bool, shape (H, W)
+        What the search cannot enter, indexed ``[y, x]``.
+    sx, sy, gx, gy : int
+        Start and goal cells (validated by the caller: on the map and free).
+    res : float
+        Cell side in metres.
+    hcode : int
+        One of ``H_ZERO``..``H_OCTILE``.
+    weight : float
+        ``w`` of Eq. 9 when ``use_weight_grid`` is False.
+    weight_grid : ndarray of float64, shape (H, W) (any shape when unused)
+        The per-node ``w`` (computed once in Python, never here).
+    use_weight_grid : bool
+        Read ``w`` of a child from ``weight_grid[y, x]``.
+    corner_cutting : bool
+        Whether a diagonal needs only its target free (else both cardinals too).
+    max_expansions : int
+        Stop after this many expansions; ``-1`` for no limit.
+    want_record : bool
+        Fill ``h``, ``f``, expansion index, ``opened_at`` and the expansion order.
+    want_trace : bool
+        Log every opened/improved/expanded event (tests; capacity ``9 N + 1``).
+
+    Returns
+    -------
+    tuple
+        ``(status, expanded, generated, path, g, parent, state, h, f,
+        expansion_index, opened_at, order, ev_kind, ev_node, ev_g, ev_h, ev_f,
+        ev_parent, ev_old_g, ev_index, ev_open)``; flat arrays of length ``H*W``
+        (or 0 when not asked for); ``path`` holds flat indices S..G (empty
+        unless FOUND); ``order`` the flat indices in expansion order.
+    """
+    height, width = blocked.shape
+    n = height * width
+    g = np.full(n, np.inf)
+    parent = np.full(n, -1, dtype=np.int32)
+    state = np.zeros(n, dtype=np.uint8)
+    nr = n if want_record else 0
+    rec_h = np.full(nr, np.nan)
+    rec_f = np.full(nr, np.nan)
+    rec_index = np.full(nr, -1, dtype=np.int32)
+    rec_opened = np.full(nr, -1, dtype=np.int32)
+    order = np.empty(nr, dtype=np.int32)
+    # Every event is one push (opened, improved) or one pop (expanded): at most
+    # 1 + 8 E pushes and E pops with E <= N, so 9 N + 1 always suffices.
+    nt = 9 * n + 1 if want_trace else 0
+    ev_kind = np.empty(nt, dtype=np.int8)
+    ev_node = np.empty(nt, dtype=np.int64)
+    ev_g = np.empty(nt)
+    ev_h = np.empty(nt)
+    ev_f = np.empty(nt)
+    ev_parent = np.empty(nt, dtype=np.int64)
+    ev_old_g = np.empty(nt)
+    ev_index = np.empty(nt, dtype=np.int64)
+    ev_open = np.empty(nt, dtype=np.int64)
+    ne = 0
+
+    cap = min(9 * n + 1, 4096)
+    hf = np.empty(cap)
+    hg = np.empty(cap)
+    hs = np.empty(cap, dtype=np.int64)
+    hn = np.empty(cap, dtype=np.int64)
+    size = 0
+    seq = 0
+    diagonal = res * SQRT2
+
+    # S is opened first (NodeOpened, parent None); f = g + w * h with g = 0.0.
+    start = sy * width + sx
+    goal = gy * width + gx
+    h0 = heuristic_m(hcode, sx, sy, gx, gy, res)
+    w0 = weight_grid[sy, sx] if use_weight_grid else weight
+    f0 = 0.0 + w0 * h0
+    g[start] = 0.0
+    state[start] = S_OPEN
+    hf[0], hg[0], hs[0], hn[0] = f0, 0.0, seq, start
+    size = 1
+    seq += 1
+    open_count = 1
+    generated = 1
+    expanded = 0
+    if want_record:
+        rec_h[start] = h0
+        rec_f[start] = f0
+    if want_trace:
+        ev_kind[ne] = EV_OPENED
+        ev_node[ne] = start
+        ev_g[ne] = 0.0
+        ev_h[ne] = h0
+        ev_f[ne] = f0
+        ev_parent[ne] = -1
+        ne += 1
+
+    status = ST_NO_PATH
+    while True:
+        if max_expansions >= 0 and expanded >= max_expansions:
+            status = ST_STOPPED
+            break
+        if size == 0:
+            status = ST_NO_PATH
+            break
+        # Pop the least (f, -g, seq).
+        f_pop = hf[0]
+        node = hn[0]
+        size -= 1
+        if size > 0:
+            hf[0], hg[0], hs[0], hn[0] = hf[size], hg[size], hs[size], hn[size]
+            _sift_down(hf, hg, hs, hn, size)
+        if state[node] == S_CLOSED:
+            continue  # a stale entry left behind by an improvement
+        state[node] = S_CLOSED
+        open_count -= 1
+        x = node % width
+        y = node // width
+        g_node = g[node]
+        index = expanded
+        expanded += 1
+        if want_record:
+            rec_index[node] = index
+            rec_f[node] = f_pop
+            order[index] = node
+        if want_trace:
+            ev_kind[ne] = EV_EXPANDED
+            ev_node[ne] = node
+            ev_g[ne] = g_node
+            ev_h[ne] = heuristic_m(hcode, x, y, gx, gy, res)
+            ev_f[ne] = f_pop
+            ev_parent[ne] = parent[node]
+            ev_index[ne] = index
+            ev_open[ne] = open_count
+            ne += 1
+        if node == goal:
+            status = ST_FOUND
+            break
+        for k in range(8):
+            dx = MOVE_DX[k]
+            dy = MOVE_DY[k]
+            nx = x + dx
+            ny = y + dy
+            if nx < 0 or nx >= width or ny < 0 or ny >= height:
+                continue
+            if blocked[ny, nx]:
+                continue
+            child = ny * width + nx
+            if state[child] == S_CLOSED:
+                continue
+            if dx != 0 and dy != 0:
+                # No corner cutting (ALGORITHM.md §5): both cardinal cells beside the diagonal.
+                if not corner_cutting and (blocked[y, nx] or blocked[ny, x]):
+                    continue
+                new_g = g_node + diagonal
+            else:
+                new_g = g_node + res
+            seen = state[child] == S_OPEN
+            if seen and not new_g < g[child]:
+                continue
+            h_child = heuristic_m(hcode, nx, ny, gx, gy, res)
+            w_child = weight_grid[ny, nx] if use_weight_grid else weight
+            f_child = new_g + w_child * h_child
+            old_g = g[child]
+            g[child] = new_g
+            parent[child] = node
+            if size == hf.shape[0]:
+                hf = _grow_f(hf)
+                hg = _grow_f(hg)
+                hs = _grow_f(hs)
+                hn = _grow_f(hn)
+            hf[size], hg[size], hs[size], hn[size] = f_child, new_g, seq, child
+            _sift_up(hf, hg, hs, hn, size)
+            size += 1
+            seq += 1
+            if not seen:
+                state[child] = S_OPEN
+                open_count += 1
+                generated += 1
+            if want_record:
+                rec_h[child] = h_child
+                rec_f[child] = f_child
+                if not seen:
+                    rec_opened[child] = index
+            if want_trace:
+                ev_kind[ne] = EV_IMPROVED if seen else EV_OPENED
+                ev_node[ne] = child
+                ev_g[ne] = new_g
+                ev_h[ne] = h_child
+                ev_f[ne] = f_child
+                ev_parent[ne] = node
+                ev_old_g[ne] = old_g
+                ne += 1
+
+    path = _trace_path(parent, start, goal) if status == ST_FOUND else np.empty(0, np.int64)
+    return (
+        status,
+        expanded,
+        generated,
+        path,
+        g,
+        parent,
+        state,
+        rec_h,
+        rec_f,
+        rec_index,
+        rec_opened,
+        order[: expanded if want_record else 0],
+        ev_kind[:ne],
+        ev_node[:ne],
+        ev_g[:ne],
+        ev_h[:ne],
+        ev_f[:ne],
+        ev_parent[:ne],
+        ev_old_g[:ne],
+        ev_index[:ne],
+        ev_open[:ne],
+    )
+
+
+@njit(cache=True)
+def _trace_path(parent: np.ndarray, start: int, goal: int) -> np.ndarray:
+    """Flat indices S..G by parent links from the goal."""
+    length = 1
+    node = goal
+    while node != start:
+        node = parent[node]
+        length += 1
+    path = np.empty(length, dtype=np.int64)
+    node = goal
+    for i in range(length - 1, -1, -1):
+        path[i] = node
+        if i > 0:
+            node = parent[node]
+    return path
