@@ -1,0 +1,173 @@
+"""The plain text grid (``.txt``): ``#`` obstacle, ``.`` free, ``S``/``G`` start and goal.
+
+The top row of the file is the top row of the map (``y = height - 1``), so rows
+are flipped on the way in and out (ALGORITHM.md §1). ``S`` and ``G`` are free
+cells; when both are present they form the map's ``default`` start/goal pair.
+Trailing spaces and a missing final newline are accepted; blank lines at the
+end of the file are ignored. A text grid carries no resolution: pass
+``resolution=`` (metres per cell, default 1).
+
+Examples
+--------
+>>> loaded = parse("#..\\n.S.\\n..G\\n")
+>>> loaded.grid.is_free((0, 2)), loaded.default_pair.start, loaded.default_pair.goal
+(False, (1, 1), (2, 0))
+>>> print(format_grid(loaded.grid, loaded.default_pair), end="")
+#..
+.S.
+..G
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+from maps.errors import MapFormatError
+from maps.limits import DEFAULT_MAX_BYTES, DEFAULT_MAX_CELLS, check_cell_count, read_text
+from maps.model import LoadedMap, StartGoal
+from planner.grid import Cell, GridMap
+
+FREE = "."
+OBSTACLE = "#"
+START = "S"
+GOAL = "G"
+_ALPHABET = f"'{OBSTACLE}', '{FREE}', '{START}' or '{GOAL}'"
+
+
+def parse(
+    text: str,
+    path: Path | None = None,
+    *,
+    resolution: float = 1.0,
+    max_cells: int = DEFAULT_MAX_CELLS,
+) -> LoadedMap:
+    """Parse a text grid.
+
+    Parameters
+    ----------
+    text : str
+        The file's content.
+    path : Path, optional
+        Named in errors and kept as ``source``.
+    resolution : float, optional
+        Metres per cell (the format has none).
+    max_cells : int, optional
+        Refuse grids with more cells.
+
+    Returns
+    -------
+    LoadedMap
+        With a ``default`` pair when the grid marks both ``S`` and ``G``.
+
+    Raises
+    ------
+    MapFormatError
+        No rows, a row of the wrong width, an unknown character, more than
+        one ``S`` or ``G``, or only one of them.
+    """
+    rows = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
+    rows = [row.rstrip(" \t") for row in rows]
+    while rows and rows[-1] == "":
+        rows.pop()
+    if not rows:
+        raise MapFormatError(path, 1, found="an empty file", expected=f"rows of {_ALPHABET}")
+    width = len(rows[0])
+    if width == 0:
+        raise MapFormatError(path, 1, 1, found="an empty first row", expected=f"{_ALPHABET}")
+    check_cell_count(path, width, len(rows), max_cells, line=1)
+    marks: dict[str, Cell] = {}
+    height = len(rows)
+    occupancy = np.zeros((height, width), dtype=bool)
+    for index, row in enumerate(rows):
+        line = index + 1
+        if len(row) != width:
+            raise MapFormatError(
+                path,
+                line,
+                min(len(row), width) + 1,
+                found=f"a row of {len(row)} characters",
+                expected=f"{width} characters, as in row 1",
+            )
+        y = height - 1 - index  # top row of the file is the top row of the map
+        for x, char in enumerate(row):
+            if char == OBSTACLE:
+                occupancy[y, x] = True
+            elif char in (START, GOAL):
+                if char in marks:
+                    raise MapFormatError(
+                        path, line, x + 1, found=f"a second '{char}'", expected=f"one '{char}'"
+                    )
+                marks[char] = (x, y)
+            elif char != FREE:
+                raise MapFormatError(path, line, x + 1, found=repr(char), expected=_ALPHABET)
+    pairs: tuple[StartGoal, ...] = ()
+    if len(marks) == 1:
+        (only,) = marks
+        other = GOAL if only == START else START
+        raise MapFormatError(
+            path, found=f"'{only}' without '{other}'", expected="both 'S' and 'G', or neither"
+        )
+    if marks:
+        pairs = (StartGoal("default", marks[START], marks[GOAL]),)
+    grid = _grid(occupancy, resolution, path)
+    name = path.stem if path is not None else "text"
+    return LoadedMap(grid, name, "", pairs, source=None if path is None else str(path))
+
+
+def _grid(occupancy: np.ndarray, resolution: float, path: Path | None) -> GridMap:
+    try:
+        return GridMap(occupancy, resolution)
+    except ValueError as error:  # a bad resolution option, reported against the file
+        raise MapFormatError(path, found=str(error), expected="a valid resolution") from None
+
+
+def read(
+    path: Path,
+    *,
+    resolution: float = 1.0,
+    max_bytes: int = DEFAULT_MAX_BYTES,
+    max_cells: int = DEFAULT_MAX_CELLS,
+) -> LoadedMap:
+    """Read a ``.txt`` grid from ``path``; see :func:`parse`."""
+    return parse(read_text(path, max_bytes), path, resolution=resolution, max_cells=max_cells)
+
+
+def format_grid(grid: GridMap, pair: StartGoal | None = None, *, inflated: str = "") -> str:
+    """The text grid of ``grid``, top row first, one ``\\n`` per row.
+
+    Parameters
+    ----------
+    grid : GridMap
+        Its obstacles become ``#``.
+    pair : StartGoal, optional
+        Marked ``S`` and ``G`` (both must be free cells on the map).
+    inflated : str, optional
+        One character for inflated cells (e.g. ``"+"`` for display). The
+        default ``""`` writes them as free, so the file keeps only the real
+        obstacles (inflation is recomputed with ``maps.inflate``).
+
+    Raises
+    ------
+    ValueError
+        ``pair`` lies off the map or on an obstacle.
+    """
+    chars = np.full(grid.shape, FREE, dtype="<U1")
+    if inflated and grid.inflated is not None:
+        chars[grid.inflated] = inflated
+    chars[grid.occupancy] = OBSTACLE
+    if pair is not None:
+        for role, cell, mark in (("start", pair.start, START), ("goal", pair.goal, GOAL)):
+            if not grid.in_bounds(cell) or grid.occupancy[cell[1], cell[0]]:
+                raise ValueError(
+                    f"the {role} {cell} of pair {pair.name!r} is not a free cell of the "
+                    f"{grid.width} × {grid.height} map; pick a free cell or drop the pair."
+                )
+            chars[cell[1], cell[0]] = mark
+    return "".join("".join(row) + "\n" for row in chars[::-1])
+
+
+def write(loaded: LoadedMap, path: Path) -> None:
+    """Write ``loaded`` as a text grid, with its default pair as ``S``/``G`` if it has one."""
+    path.write_text(format_grid(loaded.grid, loaded.default_pair), encoding="utf-8")
