@@ -215,7 +215,7 @@ def _run_best_first(
     max_expansions: int | None,
     want_record: bool,
     want_trace: bool,
-) -> tuple:  # type: ignore[type-arg]
+) -> tuple:
     start = (int(start[0]), int(start[1]))
     goal = (int(goal[0]), int(goal[1]))
     _check_query(grid, start, goal)

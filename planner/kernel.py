@@ -149,7 +149,7 @@ def best_first(
     max_expansions: int,
     want_record: bool,
     want_trace: bool,
-) -> tuple:  # type: ignore[type-arg]
+) -> tuple:
     """Best-first grid search (Dijkstra, A*, IA*): the generator's loop, compiled.
 
     Parameters
@@ -251,18 +251,20 @@ def best_first(
         if max_expansions >= 0 and expanded >= max_expansions:
             status = ST_STOPPED
             break
-        if size == 0:
+        if open_count == 0:  # no distinct cell left (the heap may hold stale entries)
             status = ST_NO_PATH
             break
-        # Pop the least (f, -g, seq).
-        f_pop = hf[0]
-        node = hn[0]
-        size -= 1
-        if size > 0:
-            hf[0], hg[0], hs[0], hn[0] = hf[size], hg[size], hs[size], hn[size]
-            _sift_down(hf, hg, hs, hn, size)
-        if state[node] == S_CLOSED:
-            continue  # a stale entry left behind by an improvement
+        # Pop the least (f, -g, seq); skip stale entries (cells improved, then closed).
+        # open_count > 0 guarantees a live entry is left.
+        while True:
+            f_pop = hf[0]
+            node = hn[0]
+            size -= 1
+            if size > 0:
+                hf[0], hg[0], hs[0], hn[0] = hf[size], hg[size], hs[size], hn[size]
+                _sift_down(hf, hg, hs, hn, size)
+            if state[node] != S_CLOSED:
+                break
         state[node] = S_CLOSED
         open_count -= 1
         x = node % width
@@ -384,3 +386,41 @@ def _trace_path(parent: np.ndarray, start: int, goal: int) -> np.ndarray:
         if i > 0:
             node = parent[node]
     return path
+
+
+@njit(cache=True)
+def line_of_sight(blocked: np.ndarray, ax: int, ay: int, bx: int, by: int) -> bool:
+    """Theta*'s visibility test, :func:`planner.line_of_sight.line_of_sight` compiled.
+
+    The same integer supercover walk, loop for loop (the corner case tests
+    both side cells): exact, so the two can never disagree by rounding.
+    """
+    x = ax
+    y = ay
+    dx = abs(bx - x)
+    dy = abs(by - y)
+    sx = 1 if bx > x else -1
+    sy = 1 if by > y else -1
+    if blocked[y, x]:
+        return False
+    i = 1
+    j = 1
+    while i <= dx or j <= dy:
+        ex = (2 * i - 1) * dy
+        ey = (2 * j - 1) * dx
+        if j > dy or (i <= dx and ex < ey):
+            x += sx
+            i += 1
+        elif i > dx or ey < ex:
+            y += sy
+            j += 1
+        else:
+            if blocked[y, x + sx] or blocked[y + sy, x]:
+                return False
+            x += sx
+            y += sy
+            i += 1
+            j += 1
+        if blocked[y, x]:
+            return False
+    return True

@@ -1,0 +1,358 @@
+"""The compiled kernels agree with the reference generator, event for event.
+
+The generator (``planner.search.best_first_events``) is the reference; the
+kernel (``planner.fast`` over ``planner.kernel``) must produce the same events
+in the same order, the same record (expansion order, parents, state exactly;
+g, h, f bit for bit, which is stronger than the 1e-9 the contract asks) and
+the same raw path, on Hypothesis-generated grids of several sizes and
+densities, under both corner rules, every heuristic, plain and IA* weights
+(one number and the per-node array) and ``max_expansions`` cuts.
+
+Independent oracles back the two up: SciPy's csgraph Dijkstra for the optimal
+cost under each corner rule (so a bug shared by both engines still fails).
+"""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import numpy.typing as npt
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from planner.events import NodeExpanded, NodeImproved, NodeOpened, SearchFinished, SearchStatus
+from planner.fast import kernel_best_first, kernel_trace_best_first, warm_up
+from planner.grid import Cell, GridMap
+from planner.heuristics import HEURISTICS
+from planner.obstacle_rate import obstacle_rate, per_node_weights, weight_from_rate
+from planner.result import SearchRecord
+from planner.search import best_first_events
+
+REPO = Path(__file__).resolve().parents[2]
+JIT_DISABLED = os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0")
+HEURISTIC_NAMES = ("zero", "euclidean", "manhattan", "chebyshev", "octile")
+
+
+# -- helpers -----------------------------------------------------------------------------------
+def generator_events(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    heuristic: str,
+    weight: float | npt.NDArray[np.float64],
+    corner_cutting: bool,
+    max_expansions: int | None,
+) -> list[object]:
+    return list(
+        best_first_events(
+            grid,
+            start,
+            goal,
+            algorithm="test",
+            heuristic=HEURISTICS[heuristic],
+            weight=weight,
+            corner_cutting=corner_cutting,
+            max_expansions=max_expansions,
+        )
+    )
+
+
+def as_tuples(events: list[object]) -> list[tuple[object, ...]]:
+    """The generator's search events in the shape ``kernel_trace_best_first`` returns."""
+    out: list[tuple[object, ...]] = []
+    for e in events:
+        if isinstance(e, NodeOpened):
+            out.append(("opened", e.cell, e.g, e.h, e.f, e.parent))
+        elif isinstance(e, NodeImproved):
+            out.append(("improved", e.cell, e.g, e.h, e.f, e.parent, e.old_g))
+        elif isinstance(e, NodeExpanded):
+            out.append(("expanded", e.cell, e.g, e.h, e.f, e.parent, e.index, e.open_size))
+    return out
+
+
+def assert_records_equal(kernel: SearchRecord, reference: SearchRecord) -> None:
+    np.testing.assert_array_equal(kernel.expansion_order, reference.expansion_order)
+    np.testing.assert_array_equal(kernel.expansion_index, reference.expansion_index)
+    np.testing.assert_array_equal(kernel.parent, reference.parent)
+    np.testing.assert_array_equal(kernel.state, reference.state)
+    np.testing.assert_array_equal(kernel.opened_at, reference.opened_at)
+    # Bit-identical (the same float operations in the same order), nan/inf in the same places.
+    np.testing.assert_array_equal(kernel.g, reference.g)
+    np.testing.assert_array_equal(kernel.h, reference.h)
+    np.testing.assert_array_equal(kernel.f, reference.f)
+    assert kernel.g.dtype == np.float64 and kernel.parent.dtype == np.int32
+    assert kernel.state.dtype == np.uint8 and kernel.expansion_order.dtype == np.int32
+
+
+def check_agreement(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    heuristic: str,
+    weight: float | npt.NDArray[np.float64],
+    corner_cutting: bool,
+    max_expansions: int | None,
+) -> SearchFinished:
+    """Run both engines on one query and assert they agree in every respect."""
+    events = generator_events(grid, start, goal, heuristic, weight, corner_cutting, max_expansions)
+    finished = events[-1]
+    assert isinstance(finished, SearchFinished)
+    options = {
+        "heuristic": heuristic,
+        "weight": weight,
+        "corner_cutting": corner_cutting,
+        "max_expansions": max_expansions,
+    }
+    trace = kernel_trace_best_first(grid, start, goal, **options)
+    assert trace == as_tuples(events)
+    found = kernel_best_first(grid, start, goal, want_record=True, **options)
+    assert found.status is finished.status
+    assert found.raw_path == finished.raw_path
+    assert found.expanded == finished.expanded
+    assert found.generated == finished.generated
+    assert found.record is not None
+    assert_records_equal(found.record, SearchRecord.from_events(grid.shape, events))
+    lean = kernel_best_first(grid, start, goal, want_record=False, **options)
+    assert lean.record is None
+    assert (lean.status, lean.raw_path, lean.expanded) == (
+        found.status,
+        found.raw_path,
+        found.expanded,
+    )
+    return finished
+
+
+def scipy_cost(grid: GridMap, start: Cell, goal: Cell, corner_cutting: bool) -> float:
+    """Optimal cost S→G in metres by SciPy's Dijkstra on the 8-connected graph (the oracle)."""
+    from scipy.sparse import coo_matrix
+    from scipy.sparse.csgraph import dijkstra
+
+    blocked = grid.blocked
+    height, width = blocked.shape
+    index = np.arange(height * width).reshape(height, width)
+    rows, cols, costs = [], [], []
+    for dx in (-1, 0, 1):
+        for dy in (-1, 0, 1):
+            if dx == dy == 0:
+                continue
+            for y in range(height):
+                for x in range(width):
+                    nx, ny = x + dx, y + dy
+                    if not (0 <= nx < width and 0 <= ny < height):
+                        continue
+                    if blocked[y, x] or blocked[ny, nx]:
+                        continue
+                    diagonal = dx != 0 and dy != 0
+                    if diagonal and not corner_cutting and (blocked[y, nx] or blocked[ny, x]):
+                        continue
+                    rows.append(index[y, x])
+                    cols.append(index[ny, nx])
+                    costs.append(grid.resolution * (np.sqrt(2.0) if diagonal else 1.0))
+    graph = coo_matrix((costs, (rows, cols)), shape=(height * width,) * 2).tocsr()
+    dist = dijkstra(graph, indices=index[start[1], start[0]])
+    return float(dist[index[goal[1], goal[0]]])
+
+
+# -- strategies ---------------------------------------------------------------------------------
+@st.composite
+def queries(draw: st.DrawFn, max_side: int = 14) -> tuple[GridMap, Cell, Cell]:
+    width = draw(st.integers(1, max_side))
+    height = draw(st.integers(1, max_side))
+    density = draw(st.sampled_from([0.0, 0.1, 0.25, 0.4, 0.55]))
+    seed = draw(st.integers(0, 2**32 - 1))
+    resolution = draw(st.sampled_from([1.0, 0.5, 0.3, 2.5]))
+    occupancy = np.random.default_rng(seed).random((height, width)) < density
+    free = np.argwhere(~occupancy)
+    if len(free) == 0:
+        occupancy[0, 0] = False
+        free = np.argwhere(~occupancy)
+    sy, sx = free[draw(st.integers(0, len(free) - 1))]
+    gy, gx = free[draw(st.integers(0, len(free) - 1))]
+    return GridMap(occupancy, resolution), (int(sx), int(sy)), (int(gx), int(gy))
+
+
+def weight_for(kind: str, grid: GridMap, start: Cell, goal: Cell, factor: float) -> object:
+    if kind == "one":
+        return 1.0
+    if kind == "factor":
+        return factor
+    if kind == "ia-star":
+        return weight_from_rate(obstacle_rate(grid, start, goal))
+    return per_node_weights(grid, goal)
+
+
+# -- the agreement tests ------------------------------------------------------------------------
+@settings(max_examples=150)
+@given(
+    query=queries(),
+    heuristic=st.sampled_from(HEURISTIC_NAMES),
+    weight_kind=st.sampled_from(["one", "factor", "ia-star", "per-node"]),
+    factor=st.floats(1.0, 6.0),
+    corner_cutting=st.booleans(),
+    max_expansions=st.one_of(st.none(), st.integers(0, 40)),
+)
+def test_kernel_matches_generator_event_for_event(
+    query: tuple[GridMap, Cell, Cell],
+    heuristic: str,
+    weight_kind: str,
+    factor: float,
+    corner_cutting: bool,
+    max_expansions: int | None,
+) -> None:
+    grid, start, goal = query
+    weight = weight_for(weight_kind, grid, start, goal, factor)
+    check_agreement(grid, start, goal, heuristic, weight, corner_cutting, max_expansions)  # type: ignore[arg-type]
+
+
+@settings(max_examples=25)
+@given(
+    query=queries(max_side=40),
+    heuristic=st.sampled_from(HEURISTIC_NAMES),
+    corner_cutting=st.booleans(),
+    per_node=st.booleans(),
+)
+def test_kernel_matches_generator_on_larger_grids(
+    query: tuple[GridMap, Cell, Cell], heuristic: str, corner_cutting: bool, per_node: bool
+) -> None:
+    grid, start, goal = query
+    weight = per_node_weights(grid, goal) if per_node else 1.0
+    check_agreement(grid, start, goal, heuristic, weight, corner_cutting, None)
+
+
+@settings(max_examples=40)
+@given(
+    query=queries(max_side=16),
+    heuristic=st.sampled_from(["zero", "euclidean", "octile", "chebyshev"]),
+    corner_cutting=st.booleans(),
+)
+def test_admissible_search_cost_equals_scipy_dijkstra(
+    query: tuple[GridMap, Cell, Cell], heuristic: str, corner_cutting: bool
+) -> None:
+    """With w = 1 and a consistent heuristic the kernel's path is optimal (SciPy oracle)."""
+    grid, start, goal = query
+    found = kernel_best_first(
+        grid,
+        start,
+        goal,
+        heuristic=heuristic,
+        weight=1.0,
+        corner_cutting=corner_cutting,
+        max_expansions=None,
+        want_record=True,
+    )
+    optimum = scipy_cost(grid, start, goal, corner_cutting)
+    if np.isinf(optimum):
+        assert found.status is SearchStatus.NO_PATH and found.raw_path == ()
+        return
+    assert found.status is SearchStatus.FOUND
+    assert found.record is not None
+    assert found.record.g[goal[1], goal[0]] == pytest.approx(optimum, abs=1e-9)
+    # The raw path is a chain of legal moves whose length is that cost.
+    length = 0.0
+    for (ax, ay), (bx, by) in zip(found.raw_path, found.raw_path[1:]):
+        dx, dy = bx - ax, by - ay
+        assert max(abs(dx), abs(dy)) == 1
+        assert grid.is_free((bx, by))
+        if dx and dy and not corner_cutting:
+            assert grid.is_free((ax + dx, ay)) and grid.is_free((ax, ay + dy))
+        length += grid.resolution * (np.sqrt(2.0) if dx and dy else 1.0)
+    assert length == pytest.approx(optimum, abs=1e-9)
+
+
+# -- fixed cases (also run with NUMBA_DISABLE_JIT=1 below) ---------------------------------------
+TIE_GRID = GridMap(np.zeros((5, 6), dtype=bool))
+WALL_GRID = GridMap(
+    np.array(
+        [
+            [0, 0, 0, 0, 0, 0],
+            [0, 1, 1, 1, 1, 0],
+            [0, 0, 0, 0, 1, 0],
+            [1, 1, 1, 0, 1, 0],
+            [0, 0, 0, 0, 0, 0],
+        ],
+        dtype=bool,
+    )
+)
+FIXED_CASES = [
+    # An empty grid: many equal f values, so only the (f, -g, seq) tie-break fixes the order.
+    (TIE_GRID, (0, 0), (5, 4), "zero", 1.0, False, None),
+    (TIE_GRID, (0, 2), (5, 2), "manhattan", 1.0, True, None),
+    # Euclidean on the empty grid reaches some cells cheaper later (NodeImproved).
+    (TIE_GRID, (0, 0), (5, 4), "euclidean", 1.0, False, None),
+    # A wall forces improvements (NodeImproved) and, with corner cutting, a different path.
+    (WALL_GRID, (0, 0), (5, 4), "euclidean", 1.0, False, None),
+    (WALL_GRID, (0, 0), (5, 4), "octile", 2.0, True, 7),
+    (WALL_GRID, (0, 4), (5, 0), "chebyshev", per_node_weights(WALL_GRID, (5, 0)), False, None),
+    # Unreachable goal: NO_PATH after exhausting the component.
+    (GridMap(np.array([[0, 1, 0]], dtype=bool)), (0, 0), (2, 0), "euclidean", 1.0, True, None),
+    # Start == goal: one expansion, path of one cell.
+    (TIE_GRID, (3, 3), (3, 3), "euclidean", 1.0, False, None),
+    # max_expansions = 0: STOPPED before any expansion.
+    (TIE_GRID, (0, 0), (5, 4), "euclidean", 1.0, False, 0),
+]
+
+
+@pytest.mark.parametrize("case", FIXED_CASES, ids=lambda case: f"{case[1]}->{case[2]}-{case[3]}")
+def test_fixed_cases_agree(case: tuple) -> None:  # type: ignore[type-arg]
+    finished = check_agreement(*case)
+    grid, start, goal = case[:3]
+    if case[-1] == 0:
+        assert finished.status is SearchStatus.STOPPED and finished.expanded == 0
+    elif start == goal:
+        assert finished.raw_path == (start,) and finished.expanded == 1
+    elif grid.width == 3:
+        assert finished.status is SearchStatus.NO_PATH and finished.generated == 1
+
+
+def test_improvements_are_exercised() -> None:
+    """At least one fixed case yields NodeImproved, so the improved branch is compared."""
+    kinds = {
+        e[0]
+        for case in FIXED_CASES
+        for e in kernel_trace_best_first(
+            *case[:3],
+            heuristic=case[3],
+            weight=case[4],
+            corner_cutting=case[5],
+            max_expansions=case[6],
+        )
+    }
+    assert kinds == {"opened", "improved", "expanded"}
+
+
+def test_warm_up_reports_seconds() -> None:
+    seconds = warm_up()
+    assert 0.0 <= seconds < 120.0
+
+
+@pytest.mark.skipif(JIT_DISABLED, reason="this is the parent run that starts the no-JIT run")
+def test_kernel_bodies_run_as_python_without_jit() -> None:
+    """Re-run the fixed cases with NUMBA_DISABLE_JIT=1: the kernels' bodies run as Python."""
+    env = {**os.environ, "NUMBA_DISABLE_JIT": "1"}
+    command = [
+        sys.executable,
+        "-m",
+        "pytest",
+        "-q",
+        "-p",
+        "no:cacheprovider",
+        str(Path(__file__)),
+        "-k",
+        "fixed_cases or no_jit_really",
+    ]
+    done = subprocess.run(command, cwd=REPO, env=env, capture_output=True, text=True, timeout=240)
+    assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
+    assert f"{len(FIXED_CASES) + 1} passed" in done.stdout, done.stdout[-2000:]
+
+
+@pytest.mark.skipif(not JIT_DISABLED, reason="only meaningful under NUMBA_DISABLE_JIT=1")
+def test_no_jit_really() -> None:
+    """Under NUMBA_DISABLE_JIT the kernel is the plain Python function, not a dispatcher."""
+    from planner import kernel
+
+    assert not hasattr(kernel.best_first, "py_func")
