@@ -5,6 +5,7 @@ result. This package imports numpy (and numba for its kernel) and nothing of
 viser or file formats.
 """
 
+from planner.algorithms import ALGORITHMS, AlgorithmSpec
 from planner.errors import (
     CellBlocked,
     GoalBlocked,
@@ -21,9 +22,22 @@ from planner.errors import (
 )
 from planner.events import SearchStatus
 from planner.grid import Cell, GridMap, Point, as_cell
+from planner.heuristics import HEURISTICS
+from planner.measures import compute_metrics, count_turns, path_length, turn_angle_deg
+from planner.moves import MOVES, SQRT2, Move
+from planner.obstacle_rate import obstacle_rate, per_node_weights, weight_from_rate
+from planner.params import ParamInfo, resolve_options
+from planner.plan import ENGINES, plan, search
 from planner.result import Metrics, PlanResult, SearchRecord
+from planner.smoothing import segment_clearance, smooth_path
 
 __all__ = [
+    "ALGORITHMS",
+    "ENGINES",
+    "HEURISTICS",
+    "MOVES",
+    "SQRT2",
+    "AlgorithmSpec",
     "Cell",
     "CellBlocked",
     "GoalBlocked",
@@ -33,7 +47,9 @@ __all__ = [
     "InvalidGrid",
     "InvalidParameter",
     "Metrics",
+    "Move",
     "OutOfBounds",
+    "ParamInfo",
     "PlanResult",
     "PlannerError",
     "Point",
@@ -44,4 +60,16 @@ __all__ = [
     "UnknownAlgorithm",
     "UnknownOption",
     "as_cell",
+    "compute_metrics",
+    "count_turns",
+    "obstacle_rate",
+    "path_length",
+    "per_node_weights",
+    "plan",
+    "resolve_options",
+    "search",
+    "segment_clearance",
+    "smooth_path",
+    "turn_angle_deg",
+    "weight_from_rate",
 ]

@@ -1,0 +1,272 @@
+"""The best-first grid search shared by Dijkstra, A* and IA*, as a generator of events.
+
+One loop serves the three algorithms; they differ only in what they pass in:
+
+=============  ==================  =====================  ====================
+algorithm      heuristic h         weight w               corner rule
+=============  ==================  =====================  ====================
+Dijkstra       ``zero``            1                      either (default: cut)
+A*             Euclidean (Eq. 5)   1 (or a chosen w)      either (default: cut)
+IA*            Euclidean (Eq. 8)   ``1 − ln P`` (Eq. 9)   Fig. 7 (no cutting)
+=============  ==================  =====================  ====================
+
+The loop (ARCHITECTURE.md "Search semantics"; the compiled kernel in
+``planner/kernel.py`` does exactly the same, and its tests compare the two
+event for event):
+
+1. Put S in OPEN with ``g = 0`` (§3.5 step 2) and yield ``NodeOpened``.
+2. If ``max_expansions`` expansions were made, or ``should_stop()`` says so,
+   stop with ``STOPPED``. If OPEN holds no cell, stop with ``NO_PATH``
+   (§3.5 step 8).
+3. Pop the entry with the smallest key ``(f, −g, seq)``: the lowest ``f``;
+   among equal ``f`` the larger ``g`` (the node deeper along its path, which
+   tends to reach G sooner); among equal ``g`` the earlier push (``seq`` counts
+   every push). An entry whose cell is already closed is stale (the cell was
+   improved and pushed again) and is skipped.
+4. Close the cell and yield ``NodeExpanded`` (§3.5 step 7). If it is G, stop
+   with ``FOUND`` and rebuild the path from the parents (§3.5 steps 3 and 9).
+5. For each child in the move order 1..8 (§3.5 step 4) that is on the map,
+   free, not closed and allowed by the corner rule: ``g' = g + cost``
+   (Eq. 7). An unseen child is pushed with ``f = g' + w·h`` (Eq. 8–9, §3.5
+   steps 5–6) and yields ``NodeOpened``; a child already in OPEN with
+   ``g' < g`` is pushed again and yields ``NodeImproved``. Closed cells are
+   never reopened. Go to 2.
+
+``generated`` counts the distinct cells ever opened (S included), ``expanded``
+the closed cells. With an admissible heuristic, ``w = 1`` and a consistent
+heuristic (Euclidean, octile, Chebyshev, zero) the path is optimal; with
+``w > 1`` it is at most ``w`` times longer than optimal.
+
+References
+----------
+Processes 2024, 12(5), 855, §2.2 (A*), §3.2 (Eq. 7–9), §3.3 (Fig. 7),
+§3.5 steps 2–9. DOI: 10.3390/pr12050855
+"""
+
+from __future__ import annotations
+
+import heapq
+from collections.abc import Callable, Iterator
+from dataclasses import dataclass
+
+import numpy as np
+import numpy.typing as npt
+
+from planner.events import (
+    Event,
+    NodeExpanded,
+    NodeImproved,
+    NodeOpened,
+    SearchFinished,
+    SearchStarted,
+    SearchStatus,
+)
+from planner.grid import Cell, GridMap
+from planner.heuristics import Heuristic
+from planner.moves import children, free_test
+from planner.params import ParamInfo
+
+Weight = float | npt.NDArray[np.float64]
+"""A heuristic weight: one number, or an ``(H, W)`` array of per-node weights indexed ``[y, x]``."""
+
+MAX_EXPANSIONS_PARAM = ParamInfo(
+    "max_expansions",
+    None,
+    "int",
+    minimum=0,
+    step=1,
+    unit="nodes",
+    doc="Stop with status 'stopped' after this many expansions (None: no limit).",
+)
+"""The declared ``max_expansions`` option that every algorithm takes."""
+
+
+@dataclass(frozen=True)
+class BestFirstSetup:
+    """What one best-first algorithm asks of the shared loop (and of the compiled kernel).
+
+    Dijkstra, A* and IA* each turn their options into one of these; both
+    engines then run the same search from it, so they cannot read the options
+    differently.
+
+    Attributes
+    ----------
+    heuristic : str or callable
+        A name of ``planner.heuristics.HEURISTICS`` (``"zero"`` for Dijkstra),
+        or a callable (reference engine only).
+    weight : float or ndarray
+        ``w`` of ``f = g + w·h``: a number, or an ``(H, W)`` float64 array.
+    corner_cutting : bool
+        The corner rule (False: Fig. 7).
+    obstacle_rate : float or None
+        P of Eq. 6 as ``SearchStarted`` reports it.
+    reported_weight : float or None
+        w as ``SearchStarted`` reports it.
+    """
+
+    heuristic: str | Heuristic
+    weight: Weight
+    corner_cutting: bool
+    obstacle_rate: float | None = None
+    reported_weight: float | None = None
+
+
+def best_first_events(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    *,
+    algorithm: str,
+    heuristic: Heuristic,
+    weight: Weight = 1.0,
+    corner_cutting: bool = True,
+    obstacle_rate: float | None = None,
+    reported_weight: float | None = None,
+    max_expansions: int | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> Iterator[Event]:
+    """Run the best-first search and yield its events, ``SearchStarted`` to ``SearchFinished``.
+
+    The caller has validated the query (``planner.search`` does): ``start``
+    and ``goal`` are free cells of ``grid`` and every option is in range.
+
+    Parameters
+    ----------
+    grid : GridMap
+        The map; ``grid.blocked`` cells and everything off the map are obstacles.
+    start, goal : Cell
+        S and G.
+    algorithm : str
+        The registered name, reported in ``SearchStarted``.
+    heuristic : callable
+        ``h(cell, goal, resolution) -> metres`` (see :mod:`planner.heuristics`).
+    weight : float or ndarray, optional
+        ``w`` of ``f = g + w·h`` (Eq. 9): one number, or an ``(H, W)`` float64
+        array read at each node (the per-node variant of IA*).
+    corner_cutting : bool, optional
+        True: the paper's traditional rule (only the target must be free);
+        False: the child-node rule of Fig. 7.
+    obstacle_rate, reported_weight : float or None, optional
+        P and w as ``SearchStarted`` reports them (None where they do not apply).
+    max_expansions : int or None, optional
+        Stop with ``STOPPED`` after this many expansions.
+    should_stop : callable or None, optional
+        Called before each expansion; the search stops with ``STOPPED`` once it
+        returns True.
+
+    Yields
+    ------
+    Event
+        ``SearchStarted``; then ``NodeOpened``, ``NodeImproved`` and
+        ``NodeExpanded`` as they happen; then one ``SearchFinished``.
+
+    Examples
+    --------
+    >>> from planner.heuristics import euclidean
+    >>> grid = GridMap([[False, False, False]])
+    >>> events = list(best_first_events(grid, (0, 0), (2, 0), algorithm="astar",
+    ...                                 heuristic=euclidean))
+    >>> events[-1].status, events[-1].raw_path
+    (<SearchStatus.FOUND: 'found'>, ((0, 0), (1, 0), (2, 0)))
+    """
+    resolution = grid.resolution
+    is_free = free_test(grid)
+    # A nested list reads faster than the array, cell by cell.
+    weights: list[list[float]] | None = None
+    scalar_weight = 0.0
+    if isinstance(weight, np.ndarray):
+        weights = weight.tolist()
+    else:
+        scalar_weight = float(weight)
+
+    def weight_at(cell: Cell) -> float:
+        # IA* change (Eq. 9): the heuristic weight, one per query or one per node.
+        return weights[cell[1]][cell[0]] if weights is not None else scalar_weight
+
+    yield SearchStarted(algorithm, start, goal, obstacle_rate, reported_weight)
+
+    g: dict[Cell, float] = {}  # best known cost from S (Eq. 7), for every cell ever opened
+    h: dict[Cell, float] = {}  # heuristic to G (Eq. 8), computed once per cell
+    parent: dict[Cell, Cell | None] = {}
+    closed: set[Cell] = set()
+    heap: list[tuple[float, float, int, Cell]] = []
+    seq = 0  # counts pushes, so that equal (f, g) pop in insertion order
+    open_size = 0  # distinct cells in OPEN (the heap may also hold stale entries)
+
+    # §3.5 step 2: OPEN = {S}, CLOSED = {}.
+    h[start] = heuristic(start, goal, resolution)
+    g[start] = 0.0
+    parent[start] = None
+    f_start = 0.0 + weight_at(start) * h[start]
+    heapq.heappush(heap, (f_start, -0.0, seq, start))
+    seq += 1
+    open_size += 1
+    yield NodeOpened(start, 0.0, h[start], f_start, None)
+
+    expanded = 0
+    status = SearchStatus.NO_PATH
+    while True:
+        if max_expansions is not None and expanded >= max_expansions:
+            status = SearchStatus.STOPPED
+            break
+        if should_stop is not None and should_stop():
+            status = SearchStatus.STOPPED
+            break
+        if open_size == 0:  # §3.5 step 8: no node left to select
+            status = SearchStatus.NO_PATH
+            break
+        f, _, _, cell = heapq.heappop(heap)
+        while cell in closed:  # a stale entry: the cell was improved, then closed
+            f, _, _, cell = heapq.heappop(heap)
+        # §3.5 step 7: the node with the smallest f becomes the current node.
+        closed.add(cell)
+        open_size -= 1
+        yield NodeExpanded(cell, g[cell], h[cell], f, parent[cell], expanded, open_size)
+        expanded += 1
+        if cell == goal:  # §3.5 step 3
+            status = SearchStatus.FOUND
+            break
+        # §3.5 steps 4–6: the children that the corner rule allows (Fig. 7 for IA*).
+        g_cell = g[cell]
+        for child, move in children(is_free, cell, corner_cutting):
+            if child in closed:
+                continue  # closed cells are never reopened
+            new_g = g_cell + move.cost * resolution  # Eq. 7
+            old_g = g.get(child)
+            if old_g is None:
+                h_child = heuristic(child, goal, resolution)
+                h[child] = h_child
+                g[child] = new_g
+                parent[child] = cell
+                f_child = new_g + weight_at(child) * h_child  # Eq. 9
+                heapq.heappush(heap, (f_child, -new_g, seq, child))
+                seq += 1
+                open_size += 1
+                yield NodeOpened(child, new_g, h_child, f_child, cell)
+            elif new_g < old_g:
+                g[child] = new_g
+                parent[child] = cell
+                f_child = new_g + weight_at(child) * h[child]
+                heapq.heappush(heap, (f_child, -new_g, seq, child))
+                seq += 1
+                yield NodeImproved(child, new_g, h[child], f_child, cell, old_g)
+
+    raw_path = rebuild_path(parent, goal) if status is SearchStatus.FOUND else ()
+    yield SearchFinished(status, raw_path, expanded, len(g))
+
+
+def rebuild_path(parent: dict[Cell, Cell | None], goal: Cell) -> tuple[Cell, ...]:
+    """The cells from S to ``goal`` by following parent links back (§3.5 step 9).
+
+    Examples
+    --------
+    >>> rebuild_path({(0, 0): None, (1, 0): (0, 0), (2, 1): (1, 0)}, (2, 1))
+    ((0, 0), (1, 0), (2, 1))
+    """
+    path = [goal]
+    node = parent[goal]
+    while node is not None:
+        path.append(node)
+        node = parent[node]
+    path.reverse()
+    return tuple(path)
