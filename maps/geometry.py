@@ -1,0 +1,154 @@
+"""Exact rasterisation of geometric obstacles by the paper's rule (Fig. 3).
+
+A cell is an obstacle when *any* part of an obstacle touches it, boundary
+contact included: cell ``(i, j)`` is the closed square
+``[i·res, (i+1)·res] × [j·res, (j+1)·res]`` (metres, origin at the map's
+lower-left corner, ALGORITHM.md §1) and it is marked iff that square and the
+closed obstacle share at least one point. Nothing is sampled:
+
+- rectangle (axis-aligned): interval overlap on both axes;
+- circle (disk): the square's nearest point to the centre is within the radius;
+- segment: the separating-axis test (the two axes, then the segment's normal);
+- polygon (convex or concave, even-odd rule): an edge touches the square, or
+  the square's centre lies inside (then the whole square does, or an edge
+  would cross it).
+
+Float arithmetic is exact for coordinates that are short binary fractions
+(0.25, 10.5, …); for others a contact can be decided to within rounding.
+Only cells on the map are returned; obstacles may extend beyond it.
+
+Examples
+--------
+>>> mask = rasterize_segment((1.0, 1.0), (2.0, 1.0), (3, 4), 1.0)
+>>> [(int(x), int(y)) for y, x in zip(*mask.nonzero())]  # touches rows 0 and 1
+[(0, 0), (1, 0), (2, 0), (0, 1), (1, 1), (2, 1)]
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+import numpy.typing as npt
+
+BoolArray = npt.NDArray[np.bool_]
+Shape = tuple[int, int]
+"""``(height, width)`` of the grid, in cells."""
+XY = tuple[float, float]
+"""A world point in metres."""
+
+
+def _index_range(low: float, high: float, count: int, resolution: float) -> tuple[int, int]:
+    """Cells ``[first, last)`` along one axis whose closed interval may meet ``[low, high]``.
+
+    Deliberately one cell wider than needed on each side: the exact tests decide.
+    """
+    first = max(0, math.floor(low / resolution) - 1)
+    last = min(count, math.floor(high / resolution) + 2)
+    return first, max(first, last)
+
+
+def _window(
+    xmin: float, xmax: float, ymin: float, ymax: float, shape: Shape, resolution: float
+) -> tuple[slice, slice, np.ndarray, np.ndarray]:
+    height, width = shape
+    x0, x1 = _index_range(xmin, xmax, width, resolution)
+    y0, y1 = _index_range(ymin, ymax, height, resolution)
+    columns = np.arange(x0, x1, dtype=np.float64)
+    rows = np.arange(y0, y1, dtype=np.float64)
+    return slice(y0, y1), slice(x0, x1), columns, rows
+
+
+def rasterize_rectangle(lower: XY, upper: XY, shape: Shape, resolution: float) -> BoolArray:
+    """Cells touched by the axis-aligned rectangle ``[lower, upper]`` (metres)."""
+    mask = np.zeros(shape, dtype=bool)
+    (ax, ay), (bx, by) = lower, upper
+    xmin, xmax, ymin, ymax = min(ax, bx), max(ax, bx), min(ay, by), max(ay, by)
+    rows_slice, cols_slice, columns, rows = _window(xmin, xmax, ymin, ymax, shape, resolution)
+    col_hit = (columns * resolution <= xmax) & ((columns + 1) * resolution >= xmin)
+    row_hit = (rows * resolution <= ymax) & ((rows + 1) * resolution >= ymin)
+    mask[rows_slice, cols_slice] = row_hit[:, np.newaxis] & col_hit[np.newaxis, :]
+    return mask
+
+
+def rasterize_circle(center: XY, radius: float, shape: Shape, resolution: float) -> BoolArray:
+    """Cells touched by the closed disk of ``radius`` metres around ``center``."""
+    mask = np.zeros(shape, dtype=bool)
+    cx, cy = center
+    rows_slice, cols_slice, columns, rows = _window(
+        cx - radius, cx + radius, cy - radius, cy + radius, shape, resolution
+    )
+    # Distance from the centre to the nearest point of each square, per axis.
+    dx = np.maximum(np.maximum(columns * resolution - cx, 0.0), cx - (columns + 1) * resolution)
+    dy = np.maximum(np.maximum(rows * resolution - cy, 0.0), cy - (rows + 1) * resolution)
+    mask[rows_slice, cols_slice] = (
+        dy[:, np.newaxis] ** 2 + dx[np.newaxis, :] ** 2 <= radius * radius
+    )
+    return mask
+
+
+def _segment_hits(
+    start: XY, end: XY, columns: np.ndarray, rows: np.ndarray, resolution: float
+) -> BoolArray:
+    """Separating-axis test of the closed segment against each closed square of the window."""
+    (px, py), (qx, qy) = start, end
+    lo_x, hi_x = columns * resolution, (columns + 1) * resolution
+    lo_y, hi_y = rows * resolution, (rows + 1) * resolution
+    # Axes x and y: the segment's extent must overlap the square's.
+    col_hit = (lo_x <= max(px, qx)) & (hi_x >= min(px, qx))
+    row_hit = (lo_y <= max(py, qy)) & (hi_y >= min(py, qy))
+    # The segment's normal n: the square's centre projects within its half-extent of the line.
+    nx, ny = -(qy - py), qx - px
+    half = 0.5 * resolution * (abs(nx) + abs(ny))
+    cx = (columns + 0.5) * resolution - px
+    cy = (rows + 0.5) * resolution - py
+    offset = np.abs(cy[:, np.newaxis] * ny + cx[np.newaxis, :] * nx)
+    hits: BoolArray = row_hit[:, np.newaxis] & col_hit[np.newaxis, :] & (offset <= half)
+    return hits
+
+
+def rasterize_segment(start: XY, end: XY, shape: Shape, resolution: float) -> BoolArray:
+    """Cells touched by the closed segment from ``start`` to ``end`` (a point if equal)."""
+    mask = np.zeros(shape, dtype=bool)
+    (px, py), (qx, qy) = start, end
+    rows_slice, cols_slice, columns, rows = _window(
+        min(px, qx), max(px, qx), min(py, qy), max(py, qy), shape, resolution
+    )
+    mask[rows_slice, cols_slice] = _segment_hits(start, end, columns, rows, resolution)
+    return mask
+
+
+def rasterize_polygon(points: Sequence[XY], shape: Shape, resolution: float) -> BoolArray:
+    """Cells touched by the closed polygon through ``points`` (even-odd interior).
+
+    The polygon closes itself (the last point joins the first); it may be
+    concave. Fewer than 3 points give the polyline's cells.
+    """
+    mask = np.zeros(shape, dtype=bool)
+    xs = [float(p[0]) for p in points]
+    ys = [float(p[1]) for p in points]
+    rows_slice, cols_slice, columns, rows = _window(
+        min(xs), max(xs), min(ys), max(ys), shape, resolution
+    )
+    window = np.zeros((rows.size, columns.size), dtype=bool)
+    count = len(points)
+    for index in range(count):
+        a = (xs[index], ys[index])
+        b = (xs[(index + 1) % count], ys[(index + 1) % count])
+        window |= _segment_hits(a, b, columns, rows, resolution)
+    if count >= 3:
+        cx = ((columns + 0.5) * resolution)[np.newaxis, :]
+        cy = ((rows + 0.5) * resolution)[:, np.newaxis]
+        inside = np.zeros_like(window)
+        for index in range(count):
+            ax, ay = xs[index], ys[index]
+            bx, by = xs[(index + 1) % count], ys[(index + 1) % count]
+            if ay == by:
+                continue  # never crosses the ray; its own cells come from the edge test
+            crosses = (ay > cy) != (by > cy)
+            x_cross = ax + (cy - ay) * (bx - ax) / (by - ay)
+            inside ^= crosses & (cx < x_cross)
+        window |= inside
+    mask[rows_slice, cols_slice] = window
+    return mask
