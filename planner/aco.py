@@ -1,0 +1,407 @@
+"""Ant colony optimisation (Ant System) on the 8-connected grid: the paper's ACO baseline.
+
+The paper (§4.1, Table 1) compares IA* with "the ACO algorithm" run for 200
+iterations and publishes no other setting. This is the classic Ant System of
+Dorigo et al., as grid path planners commonly use it:
+
+* every iteration, ``ants`` ants walk from S, one move at a time, never
+  entering a cell they already visited in this tour (the tabu list); an ant
+  with no allowed move left dies, one that reaches G arrives;
+* an ant at cell ``i`` takes move ``k`` to cell ``j`` with probability
+  ``∝ τ[i, k]^α · η(j)^β``, where ``τ`` is the pheromone on the directed edge
+  and ``η(j) = 1 / (d(j, G) + res)``, ``d`` the Euclidean distance in metres
+  (the ``+ res`` keeps ``η`` finite at G, one cell of slack);
+* after all ants have walked: evaporation ``τ ← (1 − ρ)·τ`` on every edge, then
+  each arrived ant adds ``Q / L`` to every edge of its tour (``L`` its length
+  in metres).
+
+The colony's answer is the shortest tour any ant has walked. All randomness
+comes from one ``numpy.random.default_rng(seed)``: the same seed, map and
+options give the same tours, events and result.
+
+References
+----------
+M. Dorigo, V. Maniezzo, A. Colorni, "Ant System: Optimization by a Colony of
+Cooperating Agents", IEEE Trans. SMC-B 26(1), 1996, pp. 29–41.
+Processes 2024, 12(5), 855, §4.1, Table 1 (200 iterations). DOI: 10.3390/pr12050855
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from typing import Any
+
+import numpy as np
+import numpy.typing as npt
+
+from planner.errors import InvalidParameter
+from planner.events import AntIteration, Event, SearchFinished, SearchStarted, SearchStatus
+from planner.grid import Cell, GridMap
+from planner.moves import MOVES, SQRT2
+from planner.params import ParamInfo, resolve_options
+from planner.theta_star import check_max_expansions, check_query
+
+__all__ = ["ALGORITHM", "MAX_CELLS", "PARAMS", "aco_events", "default_max_steps"]
+
+ALGORITHM = "aco"
+"""The registered name."""
+
+MAX_CELLS = 250_000
+"""Largest map (width × height) the colony takes: each ant's tabu list is one byte per cell."""
+
+TAU0 = 1.0
+"""Initial pheromone on every edge."""
+
+TAU_MIN = 1e-12
+"""Pheromone floor. Only a numerical guard: with α up to 10 it keeps ``τ^α`` far
+above float64 underflow, so an ant never dies because every weight rounded to 0."""
+
+PARAMS: tuple[ParamInfo, ...] = (
+    ParamInfo(
+        name="seed", default=0, kind="int", minimum=0, maximum=2**32 - 1, step=1,
+        doc="Seed of numpy's random generator: the same seed gives the same run.",
+    ),
+    ParamInfo(
+        name="iterations", default=200, kind="int", minimum=1, maximum=10_000, step=1,
+        doc="Colony iterations (the paper's Table 1: 200).",
+    ),
+    ParamInfo(
+        name="ants", default=20, kind="int", minimum=1, maximum=1_000, step=1,
+        doc="Ants that walk from S in each iteration.",
+    ),
+    ParamInfo(
+        name="alpha", default=1.0, kind="float", minimum=0.0, maximum=10.0, step=0.1,
+        doc="Pheromone weight α: how strongly ants follow earlier tours.",
+    ),
+    ParamInfo(
+        name="beta", default=7.0, kind="float", minimum=0.0, maximum=20.0, step=0.5,
+        doc="Heuristic weight β: how strongly ants head for G (η = 1 / (distance to G + res)).",
+    ),
+    ParamInfo(
+        name="rho", default=0.3, kind="float", minimum=0.0, maximum=1.0, step=0.05,
+        doc="Evaporation rate ρ: the share of pheromone lost each iteration.",
+    ),
+    ParamInfo(
+        name="q", default=1.0, kind="float", minimum=1e-3, maximum=1e6, step=0.1, unit="m",
+        doc="Deposit constant Q: an arrived ant adds Q / L to each edge of its L-metre tour.",
+    ),
+    ParamInfo(
+        name="max_steps", default=None, kind="int", minimum=1, maximum=10_000_000, step=1,
+        unit="moves",
+        doc="Moves an ant may make before it dies; None derives it (see default_max_steps).",
+    ),
+    ParamInfo(
+        name="corner_cutting", default=True, kind="bool",
+        doc=(
+            "True: a diagonal needs only its target free (the paper's traditional rule); "
+            "False: both cardinal cells beside it too."
+        ),
+    ),
+)  # fmt: skip
+"""ACO's options (besides ``max_expansions`` and ``should_stop``)."""
+
+
+def _neighbour_table(blocked: npt.NDArray[np.bool_], corner_cutting: bool) -> npt.NDArray[np.int64]:
+    """``table[i, k]``: flat index of the cell move ``k`` leads to from flat cell ``i``, or -1.
+
+    -1 where the move leaves the map, starts or ends in a blocked cell, or
+    cuts a corner that the rule forbids. Moves in the order 1..8 of
+    ``planner.moves.MOVES``.
+    """
+    height, width = blocked.shape
+    # Pad with a blocked ring so that "off the map" is just another obstacle.
+    padded = np.ones((height + 2, width + 2), dtype=bool)
+    padded[1:-1, 1:-1] = blocked
+    ys, xs = np.mgrid[0:height, 0:width]
+    table = np.full((height * width, 8), -1, dtype=np.int64)
+    free_here = ~blocked
+    for k, move in enumerate(MOVES):
+        target_free = ~padded[1 + move.dy : 1 + move.dy + height, 1 + move.dx : 1 + move.dx + width]
+        ok = free_here & target_free
+        if move.is_diagonal and not corner_cutting:
+            side_y = ~padded[1 + move.dy : 1 + move.dy + height, 1 : 1 + width]
+            side_x = ~padded[1 : 1 + height, 1 + move.dx : 1 + move.dx + width]
+            ok &= side_y & side_x
+        target = (ys + move.dy) * width + (xs + move.dx)
+        table[:, k] = np.where(ok, target, -1).ravel()
+    return table
+
+
+def _fewest_moves(table: npt.NDArray[np.int64], start: int) -> npt.NDArray[np.int64]:
+    """Breadth-first move counts from ``start`` over ``table`` (-1 where unreachable)."""
+    depth = np.full(table.shape[0], -1, dtype=np.int64)
+    depth[start] = 0
+    frontier = np.array([start], dtype=np.int64)
+    level = 0
+    while frontier.size:
+        level += 1
+        nxt = table[frontier].ravel()
+        nxt = nxt[nxt >= 0]
+        nxt = np.unique(nxt[depth[nxt] < 0])
+        depth[nxt] = level
+        frontier = nxt
+    return depth
+
+
+def default_max_steps(width: int, height: int, reachable: int, fewest_moves: int) -> int:
+    """The per-ant step limit used when ``max_steps`` is None.
+
+    ``min(reachable, max(4 · fewest_moves, 2 · (width + height)))``: a tour
+    can never be longer than the number of cells reachable from S (the tabu
+    list forbids revisits), and an ant that has walked four times the fewest
+    possible moves will not beat a tour already in reach (a shortest tour in
+    metres makes at most √2 times the fewest moves), while wandering ants are
+    what makes an iteration slow.
+
+    Examples
+    --------
+    >>> default_max_steps(30, 30, reachable=700, fewest_moves=29)
+    120
+    >>> default_max_steps(30, 30, reachable=90, fewest_moves=29)
+    90
+    """
+    return max(1, min(reachable, max(4 * fewest_moves, 2 * (width + height))))
+
+
+def aco_events(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    *,
+    seed: int = 0,
+    iterations: int = 200,
+    ants: int = 20,
+    alpha: float = 1.0,
+    beta: float = 7.0,
+    rho: float = 0.3,
+    q: float = 1.0,
+    max_steps: int | None = None,
+    corner_cutting: bool = True,
+    max_expansions: int | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> Iterator[Event]:
+    """Run the ant colony from ``start`` to ``goal``, yielding one event per iteration.
+
+    Everything is checked here, before the generator starts, so a bad value
+    raises at the call and not at the first ``next()``.
+
+    Parameters
+    ----------
+    grid : GridMap
+        The map; at most :data:`MAX_CELLS` cells.
+    start, goal : Cell
+        ``(x, y)`` cells on the map and free.
+    seed : int, optional
+        Seed of ``numpy.random.default_rng``.
+    iterations : int, optional
+        Colony iterations (the paper's 200).
+    ants : int, optional
+        Ants per iteration.
+    alpha, beta : float, optional
+        Exponents of the pheromone ``τ`` and of the heuristic ``η``.
+    rho : float, optional
+        Evaporation rate in [0, 1].
+    q : float, optional
+        Deposit constant, metres: an arrived ant adds ``q / L`` per edge.
+    max_steps : int or None, optional
+        Moves per ant before it dies; None for :func:`default_max_steps`.
+    corner_cutting : bool, optional
+        True (default, the paper's traditional rule): a diagonal move needs
+        only its target free; False: both cardinal cells beside it too.
+    max_expansions : int or None, optional
+        For ACO, the number of *iterations* allowed: the colony stops (status
+        STOPPED) once this many iterations ran and more were asked for.
+    should_stop : callable or None, optional
+        Polled before every iteration; True stops the colony (STOPPED).
+
+    Returns
+    -------
+    Iterator[Event]
+        ``SearchStarted`` (``obstacle_rate`` and ``weight`` None), one
+        ``AntIteration`` per iteration, then ``SearchFinished``.
+
+    Raises
+    ------
+    StartOutOfBounds, GoalOutOfBounds, StartBlocked, GoalBlocked, InvalidCell
+        ``start`` or ``goal`` is malformed, off the map or blocked.
+    InvalidParameter
+        An option is out of its declared range (see :data:`PARAMS`), or the
+        map has more than :data:`MAX_CELLS` cells.
+
+    Notes
+    -----
+    * All ants of an iteration walk in lockstep, so one step of the whole
+      colony is a handful of numpy operations (weights, cumulative sums, one
+      uniform draw per walking ant, in ant order).
+    * If G cannot be reached from S under the corner rule (a breadth-first
+      check, done before any ant walks), no ant could ever arrive: the colony
+      is not run, no ``AntIteration`` is yielded and the result is NO_PATH.
+      Likewise ``start == goal`` is FOUND at once, with the one-cell path.
+    * ``SearchFinished``: status FOUND if some ant arrived during the run,
+      NO_PATH if none did, STOPPED if ``max_expansions`` or ``should_stop``
+      cut the run short (then ``raw_path`` is empty, as for every STOPPED
+      search; the ``AntIteration`` events carry the best tour so far).
+      ``raw_path`` is the shortest tour walked, first found wins ties; the
+      tabu list makes every tour loop-free, so there are no loops to remove.
+      ``expanded`` is the number of distinct cells any ant stood on;
+      ``generated`` the total number of moves all ants made (dead ants included).
+    * Tour length ``L = res · (n_cardinal + SQRT2 · n_diagonal)``.
+
+    Examples
+    --------
+    >>> grid = GridMap(np.zeros((5, 8), dtype=bool))
+    >>> events = list(aco_events(grid, (0, 0), (7, 4), iterations=20, ants=10))
+    >>> events[-1].status.value, events[-1].raw_path[0], events[-1].raw_path[-1]
+    ('found', (0, 0), (7, 4))
+    """
+    start, goal = check_query(grid, start, goal)
+    given = {
+        "seed": seed,
+        "iterations": iterations,
+        "ants": ants,
+        "alpha": alpha,
+        "beta": beta,
+        "rho": rho,
+        "q": q,
+        "max_steps": max_steps,
+        "corner_cutting": corner_cutting,
+    }
+    options: dict[str, Any] = resolve_options(ALGORITHM, PARAMS, given)
+    limit = check_max_expansions(max_expansions)
+    cells = grid.width * grid.height
+    if cells > MAX_CELLS:
+        raise InvalidParameter(
+            f"aco refuses a {grid.width}×{grid.height} map ({cells} cells): at most "
+            f"{MAX_CELLS} cells. Crop or downsample the map, or use another algorithm."
+        )
+    return _colony(grid, start, goal, options, limit, should_stop)
+
+
+def _colony(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    options: dict[str, Any],
+    max_expansions: int | None,
+    should_stop: Callable[[], bool] | None,
+) -> Iterator[Event]:
+    yield SearchStarted(ALGORITHM, start, goal, obstacle_rate=None, weight=None)
+    width, height, res = grid.width, grid.height, grid.resolution
+    n_ants: int = options["ants"]
+    alpha: float = float(options["alpha"])
+    beta: float = float(options["beta"])
+    rho: float = float(options["rho"])
+    q: float = float(options["q"])
+
+    table = _neighbour_table(np.asarray(grid.blocked), options["corner_cutting"])
+    s = start[1] * width + start[0]
+    g = goal[1] * width + goal[0]
+    depth = _fewest_moves(table, s)
+    if depth[g] < 0:
+        yield SearchFinished(SearchStatus.NO_PATH, (), expanded=0, generated=0)
+        return
+    if s == g:  # a tour of length 0: nothing to search, and Q / L would divide by zero
+        yield SearchFinished(SearchStatus.FOUND, (start,), expanded=1, generated=0)
+        return
+    max_steps: int = options["max_steps"] or default_max_steps(
+        width, height, int((depth >= 0).sum()), int(depth[g])
+    )
+
+    # η(j)^β per cell, scaled by res^β (probabilities only use ratios) so it lies in (0, 1].
+    ys, xs = np.divmod(np.arange(width * height), width)
+    dist_cells = np.hypot(xs - goal[0], ys - goal[1])
+    eta_beta = (1.0 / (dist_cells + 1.0)) ** beta
+    diagonal = np.array([move.is_diagonal for move in MOVES])
+
+    rng = np.random.default_rng(options["seed"])
+    tau = np.full((width * height, 8), TAU0)
+    ever = np.zeros(width * height, dtype=bool)
+    total_moves = 0
+    best_length = np.inf
+    best_path: tuple[Cell, ...] = ()
+    every = np.arange(n_ants)
+    status = SearchStatus.NO_PATH
+
+    for iteration in range(options["iterations"]):
+        if max_expansions is not None and iteration >= max_expansions:
+            status = SearchStatus.STOPPED
+            break
+        if should_stop is not None and should_stop():
+            status = SearchStatus.STOPPED
+            break
+
+        visited = np.zeros((n_ants, width * height), dtype=bool)
+        visited[:, s] = True
+        pos = np.full(n_ants, s, dtype=np.int64)
+        walking = np.ones(n_ants, dtype=bool)
+        arrived = np.zeros(n_ants, dtype=bool)
+        tour_cells = np.full((n_ants, max_steps + 1), -1, dtype=np.int64)
+        tour_cells[:, 0] = s
+        tour_moves = np.full((n_ants, max_steps), -1, dtype=np.int64)
+        steps = np.zeros(n_ants, dtype=np.int64)
+        for step in range(max_steps):
+            idx = every[walking]
+            if idx.size == 0:
+                break
+            here = pos[idx]
+            targets = table[here]  # (n, 8)
+            legal = targets >= 0
+            safe = np.where(legal, targets, 0)
+            legal &= ~visited[idx[:, None], safe]  # the tabu list
+            trail = tau[here] if alpha == 1.0 else tau[here] ** alpha
+            weights = np.where(legal, trail * eta_beta[safe], 0.0)
+            cumulative = np.cumsum(weights, axis=1)
+            total = cumulative[:, -1]
+            stuck = total <= 0.0
+            if stuck.any():  # dead end: every neighbour is blocked or already visited
+                walking[idx[stuck]] = False
+                keep = ~stuck
+                idx, safe, cumulative, total = idx[keep], safe[keep], cumulative[keep], total[keep]
+                if idx.size == 0:
+                    break
+            # One uniform draw per walking ant, in ant order: roulette-wheel selection.
+            # The clamp keeps r below the total even if u·total rounds up to it.
+            r = np.minimum(rng.random(idx.size) * total, np.nextafter(total, 0.0))
+            choice = np.argmax(cumulative > r[:, None], axis=1)
+            nxt = safe[np.arange(idx.size), choice]
+            pos[idx] = nxt
+            visited[idx, nxt] = True
+            tour_cells[idx, step + 1] = nxt
+            tour_moves[idx, step] = choice
+            steps[idx] += 1
+            done = nxt == g
+            if done.any():
+                arrived[idx[done]] = True
+                walking[idx[done]] = False
+        # Ants still walking used up max_steps: they die too.
+
+        total_moves += int(steps.sum())
+        ever |= visited.any(axis=0)
+        winners = every[arrived]
+        lengths = np.full(n_ants, np.inf)
+        for ant in winners:
+            moves = tour_moves[ant, : steps[ant]]
+            n_diag = int(diagonal[moves].sum())
+            lengths[ant] = res * ((int(steps[ant]) - n_diag) + SQRT2 * n_diag)
+
+        # Ant System update: evaporate everywhere, then deposit Q / L on each arrived tour.
+        tau *= 1.0 - rho
+        for ant in winners:
+            moves = tour_moves[ant, : steps[ant]]
+            np.add.at(tau, (tour_cells[ant, : steps[ant]], moves), q / lengths[ant])
+        np.maximum(tau, TAU_MIN, out=tau)
+
+        iteration_best = float(lengths.min()) if winners.size else np.inf
+        if iteration_best < best_length:
+            ant = int(np.argmin(lengths))  # the first ant among equals
+            best_length = iteration_best
+            flat = tour_cells[ant, : steps[ant] + 1]
+            best_path = tuple((int(i % width), int(i // width)) for i in flat)
+        yield AntIteration(
+            iteration, int(winners.size), iteration_best, float(best_length), best_path
+        )
+    else:
+        status = SearchStatus.FOUND if best_path else SearchStatus.NO_PATH
+
+    raw_path = best_path if status is SearchStatus.FOUND else ()
+    yield SearchFinished(status, raw_path, expanded=int(ever.sum()), generated=total_moves)
