@@ -725,8 +725,24 @@ class Session:
             ``maps.save`` cannot write that format.
         """
         with self._lock:
-            fmt = str(fmt).lstrip(".")
-            loaded = self.loaded
+            fmt = str(fmt).lstrip(".").lower()
+            if fmt in ("yaml", "yml"):
+                raise InvalidAction(
+                    "A ROS map is two files (YAML + PGM) and cannot be one download; export "
+                    "'pgm' or 'png' for the image, or 'txt' / 'map' for a text grid."
+                )
+            doc = self._doc
+            # The current S/G become the file's first pair; older pairs are kept only where
+            # they are still free (a writer refuses a pair on an obstacle).
+            still_free = tuple(
+                p
+                for p in doc.loaded.pairs
+                if doc.grid.is_free(p.start)
+                and doc.grid.is_free(p.goal)
+                and (p.start, p.goal) != (doc.start, doc.goal)
+            )
+            pairs = (maps.StartGoal("current", doc.start, doc.goal), *still_free)
+            loaded = replace(doc.loaded, grid=doc.grid, pairs=pairs)
             stem = "".join(c if c.isalnum() or c in "-_" else "_" for c in loaded.name) or "map"
             filename = f"{stem}.{fmt}"
             with tempfile.TemporaryDirectory(prefix="iastar-export-") as folder:
@@ -737,6 +753,12 @@ class Session:
                     raise InvalidAction(f"Cannot export the map as {fmt!r}: {error}") from None
                 # Some writers add companion files (ROS YAML + PGM); the named file is the map.
                 return filename, path.read_bytes()
+
+    def export(self, kind: str) -> tuple[str, bytes]:
+        """Export the path, the measures or the scene (see :func:`viewer.exports.export`)."""
+        from viewer import exports
+
+        return exports.export(self, kind)
 
     def random_map(self, width: int, height: int, density: float, seed: int = 0) -> None:
         """Replace the map by a seeded random one with a random free S and G (one undo step).
