@@ -215,6 +215,7 @@ def _run_best_first(
     max_expansions: int | None,
     want_record: bool,
     want_trace: bool,
+    theta: bool = False,
 ) -> tuple:
     start = (int(start[0]), int(start[1]))
     goal = (int(goal[0]), int(goal[1]))
@@ -236,6 +237,7 @@ def _run_best_first(
         _max_expansions(max_expansions),
         bool(want_record),
         bool(want_trace),
+        theta,
     )
 
 
@@ -297,6 +299,10 @@ def kernel_best_first(
     out = _run_best_first(
         grid, start, goal, heuristic, weight, corner_cutting, max_expansions, want_record, False
     )
+    return _search(out, grid, want_record)
+
+
+def _search(out: tuple, grid: GridMap, want_record: bool) -> KernelSearch:
     status, expanded, generated, path, g, parent, state, h, f, index, opened, order = out[:12]
     record = (
         _record(grid.shape, g, parent, state, h, f, index, opened, order) if want_record else None
@@ -336,8 +342,11 @@ def kernel_trace_best_first(
     out = _run_best_first(
         grid, start, goal, heuristic, weight, corner_cutting, max_expansions, want_record, True
     )
+    return _events(out, grid.width)
+
+
+def _events(out: tuple, width: int) -> list[tuple[object, ...]]:
     kinds, nodes, gs, hs, fs, parents, old_gs, indices, opens = out[12:]
-    width = grid.width
 
     def cell(i: int) -> Cell | None:
         return None if i < 0 else (int(i % width), int(i // width))
@@ -345,6 +354,9 @@ def kernel_trace_best_first(
     events: list[tuple[object, ...]] = []
     for e in range(kinds.shape[0]):
         kind = int(kinds[e])
+        if kind == _k.EV_LOS:
+            events.append(("los", cell(int(parents[e])), cell(int(nodes[e])), bool(indices[e])))
+            continue
         common = (cell(int(nodes[e])), float(gs[e]), float(hs[e]), float(fs[e]))
         if kind == _k.EV_OPENED:
             events.append(("opened", *common, cell(int(parents[e]))))
@@ -355,6 +367,135 @@ def kernel_trace_best_first(
                 ("expanded", *common, cell(int(parents[e])), int(indices[e]), int(opens[e]))
             )
     return events
+
+
+def kernel_theta_star(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    *,
+    heuristic: str,
+    max_expansions: int | None,
+    want_record: bool,
+) -> KernelSearch:
+    """Theta* (Nash et al., AAAI 2007), compiled: ``planner.theta_star`` with the same result.
+
+    The shared loop of :func:`kernel_best_first` with the "Theta* modification"
+    of ``planner/theta_star.py`` (path 2 through the expanded cell's parent
+    when it sees the child, by the exact integer line of sight), no corner
+    cutting and ``w = 1``. ``raw_path`` holds the any-angle path's vertex
+    cells; consecutive vertices need not be neighbours.
+
+    Parameters
+    ----------
+    grid : GridMap
+        The map.
+    start, goal : Cell
+        ``(x, y)`` cells on the map and free.
+    heuristic : {"zero", "euclidean", "manhattan", "chebyshev", "octile"}
+        The heuristic in metres.
+    max_expansions : int or None
+        Stop (STOPPED) once this many nodes were expanded.
+    want_record : bool
+        Build the per-node :class:`SearchRecord`.
+
+    Returns
+    -------
+    KernelSearch
+        Status, vertex path, counts and (optionally) the record.
+
+    Raises
+    ------
+    StartOutOfBounds, GoalOutOfBounds, StartBlocked, GoalBlocked
+        A cell is off the map or blocked.
+    InvalidParameter
+        An unknown heuristic, or a negative ``max_expansions``.
+
+    Examples
+    --------
+    >>> grid = GridMap([[False] * 6] * 4)
+    >>> kernel_theta_star(grid, (0, 0), (5, 3), heuristic="euclidean", max_expansions=None,
+    ...                   want_record=False).raw_path
+    ((0, 0), (5, 3))
+    """
+    out = _run_best_first(
+        grid, start, goal, heuristic, 1.0, False, max_expansions, want_record, False, True
+    )
+    return _search(out, grid, want_record)
+
+
+def kernel_trace_theta_star(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    *,
+    heuristic: str,
+    max_expansions: int | None,
+) -> list[tuple[object, ...]]:
+    """Theta*'s events as tuples, like :func:`kernel_trace_best_first`, plus line-of-sight tests.
+
+    The extra tuples are ``("los", a, b, visible)``, the fields of
+    ``LineOfSightChecked``.
+    """
+    out = _run_best_first(
+        grid, start, goal, heuristic, 1.0, False, max_expansions, False, True, True
+    )
+    return _events(out, grid.width)
+
+
+def kernel_smooth(
+    grid: GridMap, raw_path: tuple[Cell, ...], k: float, D: float | None
+) -> tuple[Point, ...]:
+    """Bidirectional smoothing (§3.4), compiled: the path ``planner.smoothing.smooth_path`` returns.
+
+    Same candidates (every ``k`` cells along each segment, then its end),
+    same safety rule (every blocked cell centre and every centre of the ring
+    just outside the map farther than ``D`` from the segment, with the
+    reference's exact distance expression), same fallback. Each segment test
+    only visits the cells that can lie within ``D`` of it, O(length · D).
+
+    Parameters
+    ----------
+    grid : GridMap
+        The map the path was planned on.
+    raw_path : tuple of Cell
+        The grid path S..G (at least one cell).
+    k : float
+        Candidate step in cells (> 0; the paper: 1).
+    D : float or None
+        Safety distance in metres (> ``res/√2``, Eq. 13); None means ``0.8 × res``.
+
+    Returns
+    -------
+    tuple of Point
+        The smoothed path S..G in metres.
+
+    Raises
+    ------
+    InvalidParameter
+        ``k ≤ 0``, ``D ≤ r``, or an empty path.
+
+    Examples
+    --------
+    >>> grid = GridMap([[False] * 4] * 3)
+    >>> kernel_smooth(grid, ((0, 0), (1, 0), (2, 1), (3, 2)), 1.0, None)
+    ((0.5, 0.5), (3.5, 2.5))
+    """
+    from planner.smoothing import resolve_safety_distance
+
+    distance = resolve_safety_distance(grid, k, D)
+    if len(raw_path) == 0:
+        raise InvalidParameter("smoothing needs a path of at least one cell; got an empty path.")
+    cells = np.asarray(raw_path, dtype=np.int64).reshape(-1, 2)
+    xs, ys = _k.smooth(
+        _blocked(grid),
+        float(grid.resolution),
+        np.ascontiguousarray(cells[:, 0]),
+        np.ascontiguousarray(cells[:, 1]),
+        float(k),
+        float(distance),
+    )
+    return tuple((float(x), float(y)) for x, y in zip(xs, ys, strict=True))
 
 
 def warm_up() -> float:
@@ -390,8 +531,9 @@ __all__ = [
     "KernelSearch",
     "kernel_available",
     "kernel_best_first",
+    "kernel_smooth",
+    "kernel_theta_star",
     "kernel_trace_best_first",
+    "kernel_trace_theta_star",
     "warm_up",
 ]
-
-_ = Point  # re-exported type used by kernel_smooth's signature (added with smoothing)

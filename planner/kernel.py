@@ -60,6 +60,7 @@ S_CLOSED = 2
 EV_OPENED = 0
 EV_IMPROVED = 1
 EV_EXPANDED = 2
+EV_LOS = 3
 
 
 @njit(cache=True)
@@ -134,6 +135,44 @@ def _grow_f(a: np.ndarray) -> np.ndarray:
 
 
 @njit(cache=True)
+def line_of_sight(blocked: np.ndarray, ax: int, ay: int, bx: int, by: int) -> bool:
+    """Theta*'s visibility test, :func:`planner.line_of_sight.line_of_sight` compiled.
+
+    The same integer supercover walk, loop for loop (the corner case tests
+    both side cells): exact, so the two can never disagree by rounding.
+    """
+    x = ax
+    y = ay
+    dx = abs(bx - x)
+    dy = abs(by - y)
+    sx = 1 if bx > x else -1
+    sy = 1 if by > y else -1
+    if blocked[y, x]:
+        return False
+    i = 1
+    j = 1
+    while i <= dx or j <= dy:
+        ex = (2 * i - 1) * dy
+        ey = (2 * j - 1) * dx
+        if j > dy or (i <= dx and ex < ey):
+            x += sx
+            i += 1
+        elif i > dx or ey < ex:
+            y += sy
+            j += 1
+        else:
+            if blocked[y, x + sx] or blocked[y + sy, x]:
+                return False
+            x += sx
+            y += sy
+            i += 1
+            j += 1
+        if blocked[y, x]:
+            return False
+    return True
+
+
+@njit(cache=True)
 def best_first(
     blocked: np.ndarray,
     sx: int,
@@ -149,8 +188,9 @@ def best_first(
     max_expansions: int,
     want_record: bool,
     want_trace: bool,
+    theta: bool,
 ) -> tuple:
-    """Best-first grid search (Dijkstra, A*, IA*): the generator's loop, compiled.
+    """Best-first grid search (Dijkstra, A*, IA*, Theta*): the generators' loop, compiled.
 
     Parameters
     ----------
@@ -175,7 +215,12 @@ def best_first(
     want_record : bool
         Fill ``h``, ``f``, expansion index, ``opened_at`` and the expansion order.
     want_trace : bool
-        Log every opened/improved/expanded event (tests; capacity ``9 N + 1``).
+        Log every opened/improved/expanded (and line-of-sight) event, for
+        tests (capacity ``17 N + 1``).
+    theta : bool
+        Theta* (``planner/theta_star.py``): a child may take the expanded
+        cell's parent as its parent when that parent sees it (path 2). The
+        caller passes ``corner_cutting=False`` and ``weight=1.0`` with it.
 
     Returns
     -------
@@ -197,9 +242,10 @@ def best_first(
     rec_index = np.full(nr, -1, dtype=np.int32)
     rec_opened = np.full(nr, -1, dtype=np.int32)
     order = np.empty(nr, dtype=np.int32)
-    # Every event is one push (opened, improved) or one pop (expanded): at most
-    # 1 + 8 E pushes and E pops with E <= N, so 9 N + 1 always suffices.
-    nt = 9 * n + 1 if want_trace else 0
+    # Every event is one push (opened, improved), one pop (expanded) or one
+    # line-of-sight test: at most 1 + 8 E pushes, E pops and 8 E tests with
+    # E <= N, so 17 N + 1 always suffices.
+    nt = 17 * n + 1 if want_trace else 0
     ev_kind = np.empty(nt, dtype=np.int8)
     ev_node = np.empty(nt, dtype=np.int64)
     ev_g = np.empty(nt)
@@ -270,6 +316,13 @@ def best_first(
         x = node % width
         y = node // width
         g_node = g[node]
+        p = parent[node]
+        if theta and p >= 0:
+            px = p % width
+            py = p // width
+        else:
+            px = -1
+            py = -1
         index = expanded
         expanded += 1
         if want_record:
@@ -301,10 +354,25 @@ def best_first(
             child = ny * width + nx
             if state[child] == S_CLOSED:
                 continue
-            if dx != 0 and dy != 0:
-                # No corner cutting (ALGORITHM.md §5): both cardinal cells beside the diagonal.
-                if not corner_cutting and (blocked[y, nx] or blocked[ny, x]):
-                    continue
+            diagonal_move = dx != 0 and dy != 0
+            # No corner cutting (ALGORITHM.md §5): both cardinal cells beside the diagonal.
+            if diagonal_move and not corner_cutting and (blocked[y, nx] or blocked[ny, x]):
+                continue
+            new_parent = node
+            visible = False
+            if px >= 0:
+                # Theta* modification (path 2): the expanded cell's parent may see the child.
+                visible = line_of_sight(blocked, px, py, nx, ny)
+                if want_trace:
+                    ev_kind[ne] = EV_LOS
+                    ev_node[ne] = child
+                    ev_parent[ne] = p
+                    ev_index[ne] = 1 if visible else 0
+                    ne += 1
+            if visible:
+                new_g = g[p] + heuristic_m(H_EUCLIDEAN, px, py, nx, ny, res)
+                new_parent = p
+            elif diagonal_move:
                 new_g = g_node + diagonal
             else:
                 new_g = g_node + res
@@ -316,7 +384,7 @@ def best_first(
             f_child = new_g + w_child * h_child
             old_g = g[child]
             g[child] = new_g
-            parent[child] = node
+            parent[child] = new_parent
             if size == hf.shape[0]:
                 hf = _grow_f(hf)
                 hg = _grow_f(hg)
@@ -341,7 +409,7 @@ def best_first(
                 ev_g[ne] = new_g
                 ev_h[ne] = h_child
                 ev_f[ne] = f_child
-                ev_parent[ne] = node
+                ev_parent[ne] = new_parent
                 ev_old_g[ne] = old_g
                 ne += 1
 
@@ -388,39 +456,168 @@ def _trace_path(parent: np.ndarray, start: int, goal: int) -> np.ndarray:
     return path
 
 
-@njit(cache=True)
-def line_of_sight(blocked: np.ndarray, ax: int, ay: int, bx: int, by: int) -> bool:
-    """Theta*'s visibility test, :func:`planner.line_of_sight.line_of_sight` compiled.
+# -- smoothing (ALGORITHM.md §6; planner/smoothing.py is the reference) -----------------------
+CANDIDATE_EPS = 1e-9
+"""The reference's tolerance: candidates stop at ``j·k < m − CANDIDATE_EPS``."""
 
-    The same integer supercover walk, loop for loop (the corner case tests
-    both side cells): exact, so the two can never disagree by rounding.
+
+@njit(cache=True)
+def _is_obstacle(blocked: np.ndarray, x: int, y: int) -> bool:
+    """Blocked, or in the ring just outside the map (outside counts as obstacle)."""
+    height, width = blocked.shape
+    if x < 0 or x >= width or y < 0 or y >= height:
+        return True
+    return blocked[y, x]
+
+
+@njit(cache=True)
+def segment_safe(
+    blocked: np.ndarray, res: float, ax: float, ay: float, bx: float, by: float, D: float
+) -> bool:
+    """Whether every obstacle centre (ring included) is farther than ``D`` from segment AB.
+
+    The decision equals ``SegmentChecker.clearance(...)[0]`` of the reference:
+    the same distance expression (projection clamped to ``[0, 1]``, ``t = 0``
+    when A = B), so boundary cases at exactly ``D`` round alike, and every
+    cell the reference could find within ``D`` is measured.
+
+    What differs is only *which far cells are skipped*: the reference measures
+    every blocked cell in the bounding box of AB grown by D (plus one cell),
+    which is O(L²) cells for a diagonal of length L. Here each row ``y`` of
+    that box only scans the x-range where the segment's points with
+    ``|y_P − c_y| ≤ D`` lie, widened by ``D`` and by one cell against
+    rounding. The nearest point P of AB to a cell centre C within D has
+    ``|P_y − C_y| ≤ D`` and ``|P_x − C_x| ≤ D``, so C is in that range: no cell
+    that can be within D is skipped, and the work is O(L · D / res).
     """
-    x = ax
-    y = ay
-    dx = abs(bx - x)
-    dy = abs(by - y)
-    sx = 1 if bx > x else -1
-    sy = 1 if by > y else -1
-    if blocked[y, x]:
-        return False
-    i = 1
-    j = 1
-    while i <= dx or j <= dy:
-        ex = (2 * i - 1) * dy
-        ey = (2 * j - 1) * dx
-        if j > dy or (i <= dx and ex < ey):
-            x += sx
-            i += 1
-        elif i > dx or ey < ex:
-            y += sy
-            j += 1
+    height, width = blocked.shape
+    abx = bx - ax
+    aby = by - ay
+    length2 = abx * abx + aby * aby
+    y_lo = max(math.floor((min(ay, by) - D) / res - 0.5) - 1, -1)
+    y_hi = min(math.ceil((max(ay, by) + D) / res - 0.5) + 1, height)
+    x_box_lo = max(math.floor((min(ax, bx) - D) / res - 0.5) - 1, -1)
+    x_box_hi = min(math.ceil((max(ax, bx) + D) / res - 0.5) + 1, width)
+    reach = D + res  # D plus one cell of slack against rounding in the range itself
+    for y in range(y_lo, y_hi + 1):
+        cy = (y + 0.5) * res
+        # The part of AB with |y_P - cy| <= reach, as a parameter range [t0, t1].
+        if aby == 0.0:
+            if abs(ay - cy) > reach:
+                continue
+            t0 = 0.0
+            t1 = 1.0
         else:
-            if blocked[y, x + sx] or blocked[y + sy, x]:
+            ta = (cy - reach - ay) / aby
+            tb = (cy + reach - ay) / aby
+            t0 = max(min(ta, tb), 0.0)
+            t1 = min(max(ta, tb), 1.0)
+            if t0 > t1:
+                continue
+        xa = ax + t0 * abx
+        xb = ax + t1 * abx
+        x_lo = max(math.floor((min(xa, xb) - reach) / res - 0.5) - 1, x_box_lo)
+        x_hi = min(math.ceil((max(xa, xb) + reach) / res - 0.5) + 1, x_box_hi)
+        for x in range(x_lo, x_hi + 1):
+            if not _is_obstacle(blocked, x, y):
+                continue
+            cx = (x + 0.5) * res
+            # The reference's expression, term for term (planner/smoothing.py).
+            if length2 == 0.0:
+                t = 0.0
+            else:
+                t = ((cx - ax) * abx + (cy - ay) * aby) / length2
+                t = min(max(t, 0.0), 1.0)
+            dx = cx - ax - t * abx
+            dy = cy - ay - t * aby
+            if not math.sqrt(dx * dx + dy * dy) > D:
                 return False
-            x += sx
-            y += sy
-            i += 1
-            j += 1
-        if blocked[y, x]:
-            return False
     return True
+
+
+@njit(cache=True)
+def _candidates(
+    nx_: np.ndarray, ny_: np.ndarray, k: float, res: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """The nodes' first point, then for each segment P → Q its points every ``k`` cells, then Q."""
+    count = 1
+    for s in range(nx_.shape[0] - 1):
+        m = max(abs(nx_[s + 1] - nx_[s]), abs(ny_[s + 1] - ny_[s])) / res
+        j = 1
+        while j * k < m - CANDIDATE_EPS:
+            count += 1
+            j += 1
+        count += 1
+    cx = np.empty(count)
+    cy = np.empty(count)
+    cx[0] = nx_[0]
+    cy[0] = ny_[0]
+    c = 1
+    for s in range(nx_.shape[0] - 1):
+        px = nx_[s]
+        py = ny_[s]
+        qx = nx_[s + 1]
+        qy = ny_[s + 1]
+        m = max(abs(qx - px), abs(qy - py)) / res
+        j = 1
+        while j * k < m - CANDIDATE_EPS:
+            cx[c] = px + (qx - px) * (j * k) / m
+            cy[c] = py + (qy - py) * (j * k) / m
+            c += 1
+            j += 1
+        cx[c] = qx
+        cy[c] = qy
+        c += 1
+    return cx, cy
+
+
+@njit(cache=True)
+def _smoothing_pass(
+    blocked: np.ndarray, res: float, nx_: np.ndarray, ny_: np.ndarray, k: float, D: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """One pass of §3.4 (step 2, or step 3 on reversed nodes): the kept nodes."""
+    cx, cy = _candidates(nx_, ny_, k, res)
+    last = cx.shape[0] - 1
+    kept = np.empty(cx.shape[0], dtype=np.int64)
+    kept[0] = 0
+    nk = 1
+    anchor = 0
+    while anchor < last:
+        last_safe = anchor
+        for i in range(anchor + 1, last + 1):
+            if not segment_safe(blocked, res, cx[anchor], cy[anchor], cx[i], cy[i], D):
+                break
+            last_safe = i
+        # Fallback: no candidate past the anchor is safe, keep the next one.
+        anchor = anchor + 1 if last_safe == anchor else last_safe
+        kept[nk] = anchor
+        nk += 1
+    return cx[kept[:nk]], cy[kept[:nk]]
+
+
+@njit(cache=True)
+def smooth(
+    blocked: np.ndarray, res: float, xs: np.ndarray, ys: np.ndarray, k: float, D: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """Bidirectional smoothing (§3.4 steps 1–3) of the grid path ``(xs[i], ys[i])``.
+
+    Returns the smoothed path's x and y in metres, S..G; the same points as
+    ``planner.smoothing.smooth_path``.
+    """
+    n = xs.shape[0]
+    # Step 1: S, every cell where the heading changes, G.
+    keep = np.zeros(n, dtype=np.bool_)
+    keep[0] = True
+    keep[n - 1] = True
+    for i in range(1, n - 1):
+        if (xs[i] - xs[i - 1] != xs[i + 1] - xs[i]) or (ys[i] - ys[i - 1] != ys[i + 1] - ys[i]):
+            keep[i] = True
+    corners = np.flatnonzero(keep)
+    px = np.empty(corners.shape[0])
+    py = np.empty(corners.shape[0])
+    for i in range(corners.shape[0]):
+        px[i] = (xs[corners[i]] + 0.5) * res
+        py[i] = (ys[corners[i]] + 0.5) * res
+    fx, fy = _smoothing_pass(blocked, res, px, py, k, D)  # step 2
+    bx, by = _smoothing_pass(blocked, res, fx[::-1].copy(), fy[::-1].copy(), k, D)  # step 3
+    return bx[::-1].copy(), by[::-1].copy()

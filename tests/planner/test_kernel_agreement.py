@@ -18,6 +18,7 @@ import os
 import subprocess
 import sys
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -25,13 +26,30 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planner.events import NodeExpanded, NodeImproved, NodeOpened, SearchFinished, SearchStatus
-from planner.fast import kernel_best_first, kernel_trace_best_first, warm_up
+from planner.events import (
+    Event,
+    LineOfSightChecked,
+    NodeExpanded,
+    NodeImproved,
+    NodeOpened,
+    SearchFinished,
+    SearchStatus,
+)
+from planner.fast import (
+    kernel_best_first,
+    kernel_smooth,
+    kernel_theta_star,
+    kernel_trace_best_first,
+    kernel_trace_theta_star,
+    warm_up,
+)
 from planner.grid import Cell, GridMap
 from planner.heuristics import HEURISTICS
 from planner.obstacle_rate import obstacle_rate, per_node_weights, weight_from_rate
 from planner.result import SearchRecord
 from planner.search import best_first_events
+from planner.smoothing import segment_clearance, smooth_path
+from planner.theta_star import theta_star_events
 
 REPO = Path(__file__).resolve().parents[2]
 JIT_DISABLED = os.environ.get("NUMBA_DISABLE_JIT", "0") not in ("", "0")
@@ -47,7 +65,7 @@ def generator_events(
     weight: float | npt.NDArray[np.float64],
     corner_cutting: bool,
     max_expansions: int | None,
-) -> list[object]:
+) -> list[Event]:
     return list(
         best_first_events(
             grid,
@@ -62,7 +80,7 @@ def generator_events(
     )
 
 
-def as_tuples(events: list[object]) -> list[tuple[object, ...]]:
+def as_tuples(events: list[Event]) -> list[tuple[object, ...]]:
     """The generator's search events in the shape ``kernel_trace_best_first`` returns."""
     out: list[tuple[object, ...]] = []
     for e in events:
@@ -72,6 +90,8 @@ def as_tuples(events: list[object]) -> list[tuple[object, ...]]:
             out.append(("improved", e.cell, e.g, e.h, e.f, e.parent, e.old_g))
         elif isinstance(e, NodeExpanded):
             out.append(("expanded", e.cell, e.g, e.h, e.f, e.parent, e.index, e.open_size))
+        elif isinstance(e, LineOfSightChecked):
+            out.append(("los", e.a, e.b, e.visible))
     return out
 
 
@@ -102,7 +122,7 @@ def check_agreement(
     events = generator_events(grid, start, goal, heuristic, weight, corner_cutting, max_expansions)
     finished = events[-1]
     assert isinstance(finished, SearchFinished)
-    options = {
+    options: dict[str, Any] = {
         "heuristic": heuristic,
         "weight": weight,
         "corner_cutting": corner_cutting,
@@ -176,7 +196,9 @@ def queries(draw: st.DrawFn, max_side: int = 14) -> tuple[GridMap, Cell, Cell]:
     return GridMap(occupancy, resolution), (int(sx), int(sy)), (int(gx), int(gy))
 
 
-def weight_for(kind: str, grid: GridMap, start: Cell, goal: Cell, factor: float) -> object:
+def weight_for(
+    kind: str, grid: GridMap, start: Cell, goal: Cell, factor: float
+) -> float | npt.NDArray[np.float64]:
     if kind == "one":
         return 1.0
     if kind == "factor":
@@ -187,7 +209,7 @@ def weight_for(kind: str, grid: GridMap, start: Cell, goal: Cell, factor: float)
 
 
 # -- the agreement tests ------------------------------------------------------------------------
-@settings(max_examples=150)
+@settings(max_examples=400)
 @given(
     query=queries(),
     heuristic=st.sampled_from(HEURISTIC_NAMES),
@@ -206,12 +228,12 @@ def test_kernel_matches_generator_event_for_event(
 ) -> None:
     grid, start, goal = query
     weight = weight_for(weight_kind, grid, start, goal, factor)
-    check_agreement(grid, start, goal, heuristic, weight, corner_cutting, max_expansions)  # type: ignore[arg-type]
+    check_agreement(grid, start, goal, heuristic, weight, corner_cutting, max_expansions)
 
 
-@settings(max_examples=25)
+@settings(max_examples=60)
 @given(
-    query=queries(max_side=40),
+    query=queries(max_side=60),
     heuristic=st.sampled_from(HEURISTIC_NAMES),
     corner_cutting=st.booleans(),
     per_node=st.booleans(),
@@ -254,7 +276,7 @@ def test_admissible_search_cost_equals_scipy_dijkstra(
     assert found.record.g[goal[1], goal[0]] == pytest.approx(optimum, abs=1e-9)
     # The raw path is a chain of legal moves whose length is that cost.
     length = 0.0
-    for (ax, ay), (bx, by) in zip(found.raw_path, found.raw_path[1:]):
+    for (ax, ay), (bx, by) in zip(found.raw_path, found.raw_path[1:], strict=False):
         dx, dy = bx - ax, by - ay
         assert max(abs(dx), abs(dy)) == 1
         assert grid.is_free((bx, by))
@@ -262,6 +284,116 @@ def test_admissible_search_cost_equals_scipy_dijkstra(
             assert grid.is_free((ax + dx, ay)) and grid.is_free((ax, ay + dy))
         length += grid.resolution * (np.sqrt(2.0) if dx and dy else 1.0)
     assert length == pytest.approx(optimum, abs=1e-9)
+
+
+# -- Theta* -----------------------------------------------------------------------------------
+@settings(max_examples=200)
+@given(
+    query=queries(max_side=24),
+    heuristic=st.sampled_from(["euclidean", "manhattan", "chebyshev", "octile"]),
+    max_expansions=st.one_of(st.none(), st.integers(0, 40)),
+)
+def test_theta_star_kernel_matches_generator_event_for_event(
+    query: tuple[GridMap, Cell, Cell], heuristic: str, max_expansions: int | None
+) -> None:
+    """Theta*: the same events, line-of-sight tests included, and the same record and path."""
+    grid, start, goal = query
+    events = list(
+        theta_star_events(grid, start, goal, heuristic=heuristic, max_expansions=max_expansions)
+    )
+    finished = events[-1]
+    assert isinstance(finished, SearchFinished)
+    trace = kernel_trace_theta_star(
+        grid, start, goal, heuristic=heuristic, max_expansions=max_expansions
+    )
+    assert trace == as_tuples(events)
+    found = kernel_theta_star(
+        grid, start, goal, heuristic=heuristic, max_expansions=max_expansions, want_record=True
+    )
+    assert (found.status, found.raw_path, found.expanded, found.generated) == (
+        finished.status,
+        finished.raw_path,
+        finished.expanded,
+        finished.generated,
+    )
+    assert found.record is not None
+    assert_records_equal(found.record, SearchRecord.from_events(grid.shape, events))
+
+
+# -- smoothing --------------------------------------------------------------------------------
+@settings(max_examples=300)
+@given(
+    query=queries(max_side=32),
+    corner_cutting=st.booleans(),
+    k=st.sampled_from([1.0, 0.5, 0.3, 0.7, 2.0, 3.5]),
+    d_over_res=st.sampled_from([None, 0.71, 0.8, 1.0, 1.5, 2.6]),
+)
+def test_kernel_smooth_equals_reference_smoothing(
+    query: tuple[GridMap, Cell, Cell], corner_cutting: bool, k: float, d_over_res: float | None
+) -> None:
+    """The same smoothed path, point for point (corner-cutting paths exercise the fallback)."""
+    grid, start, goal = query
+    found = kernel_best_first(
+        grid,
+        start,
+        goal,
+        heuristic="euclidean",
+        weight=1.0,
+        corner_cutting=corner_cutting,
+        max_expansions=None,
+        want_record=False,
+    )
+    if found.status is not SearchStatus.FOUND:
+        return
+    D = None if d_over_res is None else d_over_res * grid.resolution
+    path = kernel_smooth(grid, found.raw_path, k, D)
+    assert path == smooth_path(grid, found.raw_path, k=k, D=D)
+    assert path[0] == grid.cell_center(start) and path[-1] == grid.cell_center(goal)
+
+
+def brute_force_safe(
+    grid: GridMap, a: tuple[float, float], b: tuple[float, float], D: float
+) -> bool:
+    """Safety by measuring *every* obstacle centre and the whole outer ring (no window)."""
+    padded = np.ones((grid.height + 2, grid.width + 2), dtype=bool)
+    padded[1:-1, 1:-1] = grid.blocked
+    ys, xs = np.nonzero(padded)
+    cx = (xs - 1 + 0.5) * grid.resolution
+    cy = (ys - 1 + 0.5) * grid.resolution
+    ax, ay = a
+    abx, aby = b[0] - ax, b[1] - ay
+    length2 = abx * abx + aby * aby
+    t = (
+        np.zeros_like(cx)
+        if length2 == 0
+        else np.clip(((cx - ax) * abx + (cy - ay) * aby) / length2, 0, 1)
+    )
+    d = np.sqrt((cx - ax - t * abx) ** 2 + (cy - ay - t * aby) ** 2)
+    return bool((d > D).all())
+
+
+@settings(max_examples=300)
+@given(
+    query=queries(max_side=24),
+    ends=st.tuples(*[st.floats(-1.0, 1.0)] * 4),
+    d_over_res=st.floats(0.71, 3.0),
+)
+def test_segment_safety_window_misses_no_cell(
+    query: tuple[GridMap, Cell, Cell], ends: tuple[float, ...], d_over_res: float
+) -> None:
+    """The kernel's per-row window decides like a check of every obstacle (and the reference)."""
+    from planner import kernel
+
+    grid, start, goal = query
+    res = grid.resolution
+    # Segment ends near the two cells' centres (any angle, any length, off the centres too).
+    a = ((start[0] + 0.5 + ends[0]) * res, (start[1] + 0.5 + ends[1]) * res)
+    b = ((goal[0] + 0.5 + ends[2]) * res, (goal[1] + 0.5 + ends[3]) * res)
+    D = d_over_res * res
+    blocked = np.ascontiguousarray(grid.blocked)
+    safe = kernel.segment_safe(blocked, res, a[0], a[1], b[0], b[1], D)
+    assert safe == brute_force_safe(grid, a, b, D)
+    assert safe == segment_clearance(grid, a, b, D)[0]
 
 
 # -- fixed cases (also run with NUMBA_DISABLE_JIT=1 below) ---------------------------------------
@@ -278,7 +410,7 @@ WALL_GRID = GridMap(
         dtype=bool,
     )
 )
-FIXED_CASES = [
+FIXED_CASES: list[tuple[Any, ...]] = [
     # An empty grid: many equal f values, so only the (f, -g, seq) tie-break fixes the order.
     (TIE_GRID, (0, 0), (5, 4), "zero", 1.0, False, None),
     (TIE_GRID, (0, 2), (5, 2), "manhattan", 1.0, True, None),
@@ -298,7 +430,7 @@ FIXED_CASES = [
 
 
 @pytest.mark.parametrize("case", FIXED_CASES, ids=lambda case: f"{case[1]}->{case[2]}-{case[3]}")
-def test_fixed_cases_agree(case: tuple) -> None:  # type: ignore[type-arg]
+def test_fixed_cases_agree(case: tuple[Any, ...]) -> None:
     finished = check_agreement(*case)
     grid, start, goal = case[:3]
     if case[-1] == 0:
@@ -307,6 +439,36 @@ def test_fixed_cases_agree(case: tuple) -> None:  # type: ignore[type-arg]
         assert finished.raw_path == (start,) and finished.expanded == 1
     elif grid.width == 3:
         assert finished.status is SearchStatus.NO_PATH and finished.generated == 1
+
+
+FIXED_ANY_ANGLE = [
+    (WALL_GRID, (0, 0), (5, 4)),
+    (WALL_GRID, (0, 4), (5, 0)),
+    (TIE_GRID, (0, 0), (5, 3)),
+]
+
+
+@pytest.mark.parametrize("case", FIXED_ANY_ANGLE, ids=lambda case: f"{case[1]}->{case[2]}")
+def test_fixed_theta_and_smoothing_cases_agree(case: tuple[Any, ...]) -> None:
+    grid, start, goal = case
+    events = list(theta_star_events(grid, start, goal))
+    assert kernel_trace_theta_star(
+        grid, start, goal, heuristic="euclidean", max_expansions=None
+    ) == as_tuples(events)
+    found = kernel_best_first(
+        grid,
+        start,
+        goal,
+        heuristic="euclidean",
+        weight=1.0,
+        corner_cutting=True,
+        max_expansions=None,
+        want_record=False,
+    )
+    for k, D in ((1.0, None), (0.5, 0.75), (2.0, 1.2)):
+        assert kernel_smooth(grid, found.raw_path, k, D) == smooth_path(
+            grid, found.raw_path, k=k, D=D
+        )
 
 
 def test_improvements_are_exercised() -> None:
@@ -343,11 +505,12 @@ def test_kernel_bodies_run_as_python_without_jit() -> None:
         "no:cacheprovider",
         str(Path(__file__)),
         "-k",
-        "fixed_cases or no_jit_really",
+        "fixed or no_jit_really",
     ]
     done = subprocess.run(command, cwd=REPO, env=env, capture_output=True, text=True, timeout=240)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
-    assert f"{len(FIXED_CASES) + 1} passed" in done.stdout, done.stdout[-2000:]
+    expected = len(FIXED_CASES) + len(FIXED_ANY_ANGLE) + 1
+    assert f"{expected} passed" in done.stdout, done.stdout[-2000:]
 
 
 @pytest.mark.skipif(not JIT_DISABLED, reason="only meaningful under NUMBA_DISABLE_JIT=1")
