@@ -33,8 +33,10 @@ True
 from __future__ import annotations
 
 import asyncio
+import concurrent.futures
 import inspect
 import itertools
+import threading
 import time
 import uuid as uuid_module
 from collections.abc import Callable, Coroutine, Iterable, Sequence
@@ -95,6 +97,46 @@ class Download:
     """Its bytes, reassembled from the transfer parts."""
 
 
+class _CallbackTracker:
+    """Remembers the futures viser hands to its callback pool, so a test can wait for them."""
+
+    def __init__(self, executor: Any) -> None:
+        self._lock = threading.Lock()
+        self._futures: list[concurrent.futures.Future[Any]] = []
+        original = executor.submit
+
+        def submit(fn: Any, /, *args: Any, **kwargs: Any) -> concurrent.futures.Future[Any]:
+            future: concurrent.futures.Future[Any] = original(fn, *args, **kwargs)
+            with self._lock:
+                self._futures = [f for f in self._futures if not f.done()]
+                self._futures.append(future)
+            return future
+
+        executor.submit = submit
+
+    @classmethod
+    def on(cls, server: viser.ViserServer) -> _CallbackTracker:
+        executor = server._thread_executor
+        tracker = getattr(executor, "_iastar_tracker", None)
+        if tracker is None:
+            tracker = cls(executor)
+            executor._iastar_tracker = tracker  # type: ignore[attr-defined]
+        return tracker
+
+    def wait(self, timeout: float) -> None:
+        """Wait for every callback submitted so far (and those they submit) to finish."""
+        deadline = time.monotonic() + timeout
+        while True:
+            with self._lock:
+                pending = [f for f in self._futures if not f.done()]
+            if not pending:
+                return
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                raise TimeoutError(f"{len(pending)} viser callback(s) still running")
+            concurrent.futures.wait(pending, timeout=remaining)
+
+
 class SyntheticClient:
     """One browser tab without a browser: registered with the server, fed messages by hand.
 
@@ -112,6 +154,7 @@ class SyntheticClient:
         )
         self._state = state
         self._connection = WebsockClientConnection(ClientId(client_id), state)
+        self._callbacks = _CallbackTracker.on(server)
 
     # -- lifecycle -------------------------------------------------------------------------------
 
@@ -169,11 +212,15 @@ class SyntheticClient:
 
     # -- messages into the server ------------------------------------------------------------------
 
-    def send(self, message: _messages.Message, timeout: float = DEFAULT_TIMEOUT_S) -> None:
+    def send(
+        self, message: _messages.Message, timeout: float = DEFAULT_TIMEOUT_S, *, wait: bool = True
+    ) -> None:
         """Dispatch ``message`` through the server's and the connection's handlers, in order.
 
-        Returns once the handlers ran; callbacks that viser hands to its thread
-        pool may still be running (use :func:`wait_until`).
+        With ``wait`` (the default) it returns once the callbacks viser ran for
+        it, in its thread pool too, have finished, so the test sees their effect
+        on the session. ``wait=False`` returns as soon as the message is
+        dispatched (for bursts from several clients at once).
         """
         cid = ClientId(self.client_id)
 
@@ -182,6 +229,8 @@ class SyntheticClient:
             await self._connection._handle_incoming_message(cid, message)
 
         self._run(dispatch(), timeout)
+        if wait:
+            self._callbacks.wait(timeout)
 
     def send_camera(
         self,

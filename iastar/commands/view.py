@@ -1,0 +1,58 @@
+"""``iastar view``: serve the browser debugger and print the address to open."""
+
+from __future__ import annotations
+
+import argparse
+from typing import Any
+
+DESCRIPTION = """\
+Serve the interactive 3D debugger in the browser and print the address to open.
+
+With no MAP it opens paper-exp1 with its start and goal and a finished IA* plan.
+MAP is a built-in map name (see `iastar maps`) or a map file. The server binds to
+127.0.0.1 (this machine only) unless --host says otherwise. Stop it with Ctrl+C.
+"""
+
+EPILOG = """\
+examples:
+  iastar view
+  iastar view paper-exp2 --port 8081
+  iastar view my.map --host 0.0.0.0     # reachable from other machines
+"""
+
+
+def register(subparsers: Any) -> None:
+    """Add the ``view`` subcommand."""
+    parser = subparsers.add_parser(
+        "view",
+        help="serve the 3D debugger in the browser",
+        description=DESCRIPTION,
+        epilog=EPILOG,
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
+    parser.add_argument(
+        "map", metavar="MAP", nargs="?", default=None, help="map file or built-in name"
+    )
+    parser.add_argument(
+        "--host", default="127.0.0.1", help="interface to bind (default: 127.0.0.1)"
+    )
+    parser.add_argument("--port", type=_port, default=8080, help="port (default: 8080)")
+    parser.set_defaults(func=run)
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"port must be a whole number; got {text!r}") from None
+    if not 0 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"port {value} is out of range; pick 0..65535")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    """Serve until interrupted; returns the exit status."""
+    import viewer
+
+    viewer.serve(args.map, host=args.host, port=args.port, block=True)
+    return 0

@@ -1,0 +1,640 @@
+"""The 3D scene: owns every scene handle and redraws only the parts that changed.
+
+Layout of the scene tree (names are what tests and the browser's
+``window.__viserSceneTree`` see):
+
+============================  ==================================================================
+``/map/cells``                one square point per cell (the floor and the search colours)
+``/map/obstacles``            obstacle cells, extruded (batched boxes, or flat tops on big maps)
+``/map/inflated``             inflated cells, lower and lighter than real obstacles
+``/map/grid``                 thin cell grid (shader grid, one node)
+``/map/axes``, ``/map/axes/…`` x and y axes in metres from the lower-left origin, a few tick labels
+``/search/current``           the node being expanded at the cursor
+``/search/segment``           the smoothing candidate being tried (green safe, red unsafe)
+``/search/obstacle``          the obstacle cell that decided it
+``/search/chain``             the inspected cell's parent chain back to S
+``/search/compare``           traditional A*'s closed cells (when comparing)
+``/paths/raw``                the raw grid path, red and dashed (paper Fig. 15)
+``/paths/smoothed``           the smoothed path, blue and solid
+``/paths/compare``            traditional A*'s raw path, dashed (when comparing)
+``/paths/band``               the safety band of width D around the smoothed path
+``/paths/footprint``          the robot's footprint (radius r = res/√2) at S
+``/markers/start``, ``/goal`` draggable spheres with ``/label`` children "S" and "G"
+============================  ==================================================================
+
+Why this shape (VISER_NOTES.md B3): no node per cell. The per-cell layer is one
+point cloud whose *positions* are sent once per map size and whose *colours* are
+re-assigned for every frame (3 MB for a million cells); obstacles are one
+batched mesh rebuilt only when the map changes; paths are a few line-segment
+nodes. Every redraw happens inside the caller's ``server.atomic()`` block (the
+app's render thread), so the browser applies a frame at once.
+
+Pointer input (clicks, shift-drag rectangles, marker drags) is bound here
+because it is scene input; each handler turns the pointer into cells and makes
+one Session call through ``app.act``.
+"""
+
+from __future__ import annotations
+
+import asyncio
+import math
+import threading
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
+import numpy as np
+import numpy.typing as npt
+import viser
+
+from planner.grid import GridMap
+from viewer import layers
+
+if TYPE_CHECKING:
+    from viewer.app import ViewerApp
+    from viewer.session import Session
+
+
+BATCHED_OBSTACLE_LIMIT = 150_000
+"""Above this many obstacle cells, obstacles are flat tops in a point cloud, not boxes."""
+
+MARKER_RADIUS = 0.35
+"""Start/goal sphere radius, in cells."""
+
+
+class SceneView:
+    """The scene handles of one viewer, and how to redraw them from the session.
+
+    Parameters
+    ----------
+    server : viser.ViserServer
+        The server whose shared scene this view fills.
+    session : Session
+        The model it draws.
+    app : ViewerApp
+        Runs pointer actions (``app.act``) so refusals become notifications.
+    """
+
+    def __init__(self, server: viser.ViserServer, session: Session, app: ViewerApp) -> None:
+        self._server = server
+        self._scene = server.scene
+        self._session = session
+        self._app = app
+        self._lock = threading.RLock()
+        self._shape: tuple[int, int] | None = None
+        self._resolution = 1.0
+        self._cell_points: Any = None
+        self._handles: dict[str, Any] = {}
+        self.color_mode = "state"
+        """How the search layer is coloured: ``"state"``, ``"order"``, ``"g"`` or ``"f"``."""
+        self.show_band = False
+        """Whether the safety band of width D is drawn."""
+        self.show_footprint = False
+        """Whether the robot footprint is drawn at S."""
+        self._scene.set_up_direction("+z")
+        self._bind_pointer()
+
+    # -- public API --------------------------------------------------------------------------------
+
+    def render(self, parts: set[str]) -> None:
+        """Redraw ``parts`` (names of ``Change`` flags: "map", "markers", "search", "cursor", ...).
+
+        Must run inside ``server.atomic()`` (the app's render thread does that).
+        """
+        with self._lock:
+            grid = self._session.grid
+            if "map" in parts or self._shape != grid.shape:
+                self._draw_map(grid)
+            if parts & {"map", "markers"}:
+                self._draw_markers()
+            if parts & {"map", "search", "cursor", "options", "compare", "inspect"}:
+                self._draw_search()
+            if parts & {"map", "search", "compare", "options"}:
+                self._draw_compare()
+            if parts & {"map", "search", "cursor", "inspect"}:
+                self._draw_inspect()
+
+    def set_color_mode(self, mode: str) -> None:
+        """Colour the search layer by "state", "order" (expansion index), "g" or "f".
+
+        Raises
+        ------
+        ValueError
+            ``mode`` is none of those.
+        """
+        if mode not in COLOR_MODES:
+            raise ValueError(f"colour mode {mode!r} is not one of {', '.join(COLOR_MODES)}")
+        self.color_mode = mode
+        self._app.request_render({"cursor"})
+
+    def set_overlays(self, *, band: bool | None = None, footprint: bool | None = None) -> None:
+        """Show or hide the safety band and the robot footprint."""
+        if band is not None:
+            self.show_band = band
+        if footprint is not None:
+            self.show_footprint = footprint
+        self._app.request_render({"cursor"})
+
+    def handle(self, name: str) -> Any:
+        """The handle of scene node ``name`` (``None`` if it is not drawn)."""
+        return self._handles.get(name)
+
+    def frame_camera(self, client: viser.ClientHandle | None = None) -> None:
+        """Point ``client``'s camera (every new tab's, if ``None``) at the whole map."""
+        grid = self._session.grid
+        res = grid.resolution
+        width, height = grid.width * res, grid.height * res
+        look_at = np.array([width / 2, height / 2, 0.0])
+        span = max(width, height)
+        position = look_at + np.array([0.0, -0.35 * span, 1.1 * span])
+        if client is None:
+            self._server.initial_camera.look_at = look_at
+            self._server.initial_camera.position = position
+            self._server.initial_camera.up = (0.0, 0.0, 1.0)
+        else:
+            client.camera.look_at = look_at
+            client.camera.position = position
+            client.camera.up_direction = (0.0, 0.0, 1.0)
+
+    # -- map ---------------------------------------------------------------------------------------
+
+    def _draw_map(self, grid: GridMap) -> None:
+        res = float(grid.resolution)
+        height_cells, width_cells = grid.shape
+        if self._shape != grid.shape or self._resolution != res:
+            # Positions are sent once per map size; every later frame only re-assigns colours.
+            points = layers.cell_centers(grid, layers.Z.search * res)
+            self._put(
+                "/map/cells",
+                self._scene.add_point_cloud(
+                    "/map/cells",
+                    points=points,
+                    colors=np.broadcast_to(
+                        np.array(layers.COLORS["free"], dtype=np.uint8), points.shape
+                    ).copy(),
+                    point_size=res,
+                    point_shape="square",
+                    point_shading="flat",
+                    precision=point_precision(points, res),
+                ),
+            )
+            self._put(
+                "/map/grid",
+                self._scene.add_grid(
+                    "/map/grid",
+                    width=width_cells * res,
+                    height=height_cells * res,
+                    cell_size=res,
+                    section_size=10 * res,
+                    cell_color=(205, 205, 205),
+                    section_color=(150, 150, 150),
+                    shadow_opacity=0.0,
+                    position=(width_cells * res / 2, height_cells * res / 2, 0.015 * res),
+                ),
+            )
+            self._draw_axes(width_cells, height_cells, res)
+            self._shape = grid.shape
+            self._resolution = res
+            self.frame_camera(None)
+            for client in self._server.get_clients().values():
+                self.frame_camera(client)
+        block = layers.OBSTACLE_HEIGHT * res
+        self._draw_blocks(
+            "/map/obstacles", layers.obstacle_centers(grid), res, block, layers.COLORS["obstacle"]
+        )
+        self._draw_blocks(
+            "/map/inflated",
+            layers.inflated_centers(grid),
+            res,
+            block / 2,
+            layers.COLORS["inflated"],
+        )
+        self.map_builds += 1
+
+    map_builds = 0
+    """How many times the obstacle geometry was rebuilt (tests check it is only on map changes)."""
+
+    def _draw_blocks(
+        self,
+        name: str,
+        centers: npt.NDArray[np.float32],
+        res: float,
+        height: float,
+        color: tuple[int, int, int],
+    ) -> None:
+        count = len(centers)
+        if count == 0:
+            self._remove(name)
+            return
+        handle: Any
+        if count <= BATCHED_OBSTACLE_LIMIT:
+            vertices, faces = unit_box(res, res, height)
+            handle = self._scene.add_batched_meshes_simple(
+                name,
+                vertices=vertices,
+                faces=faces,
+                batched_wxyzs=np.broadcast_to(
+                    np.array([1.0, 0.0, 0.0, 0.0], dtype=np.float32), (count, 4)
+                ),
+                batched_positions=centers,
+                batched_colors=np.array(color, dtype=np.uint8),
+                lod="off",
+                flat_shading=True,
+                cast_shadow=False,
+                receive_shadow=False,
+            )
+        else:
+            # A million boxes would cost ~30 MB per map edit; flat tops at block height read the
+            # same from above and cost 15 bytes per cell (VISER_NOTES.md C4).
+            tops = centers.copy()
+            tops[:, 2] = height
+            handle = self._scene.add_point_cloud(
+                name,
+                points=tops,
+                colors=np.array(color, dtype=np.uint8),
+                point_size=res,
+                point_shape="square",
+                point_shading="flat",
+                precision=point_precision(tops, res),
+            )
+        self._put(name, handle)
+
+    def _draw_axes(self, width_cells: int, height_cells: int, res: float) -> None:
+        width, height = width_cells * res, height_cells * res
+        self._remove("/map/axes")
+        z = 0.02 * res
+        self._put(
+            "/map/axes",
+            self._scene.add_line_segments(
+                "/map/axes",
+                points=np.array([[[0, 0, z], [width, 0, z]], [[0, 0, z], [0, height, z]]]),
+                colors=(0, 0, 0),
+                thickness=0.08 * res,
+            ),
+        )
+        for axis, length in (("x", width), ("y", height)):
+            for value in axis_ticks(length):
+                position = (value, -0.8 * res, z) if axis == "x" else (-0.8 * res, value, z)
+                self._scene.add_label(
+                    f"/map/axes/{axis}{_tick_name(value)}",
+                    f"{value:g}",
+                    position=position,
+                    font_screen_scale=0.7,
+                    anchor="center-center",
+                )
+        self._scene.add_label(
+            "/map/axes/x_title", "x (m)", position=(width + 1.5 * res, 0.0, z), anchor="center-left"
+        )
+        self._scene.add_label(
+            "/map/axes/y_title",
+            "y (m)",
+            position=(0.0, height + 1.5 * res, z),
+            anchor="bottom-center",
+        )
+
+    # -- markers -----------------------------------------------------------------------------------
+
+    def _draw_markers(self) -> None:
+        grid = self._session.grid
+        res = float(grid.resolution)
+        positions = layers.marker_positions(self._session)
+        for which, text in (("start", "S"), ("goal", "G")):
+            name = f"/markers/{which}"
+            existing = self._handles.get(name)
+            if existing is not None and self._marker_res == res:
+                existing.position = positions[which]
+                continue
+            handle = self._scene.add_icosphere(
+                name,
+                radius=MARKER_RADIUS * res,
+                color=layers.COLORS[which],
+                subdivisions=2,
+                cast_shadow=False,
+                receive_shadow=False,
+                position=positions[which],
+            )
+            self._scene.add_label(
+                f"{name}/label",
+                text,
+                position=(0.0, 0.0, 1.2 * MARKER_RADIUS * res),
+                anchor="bottom-center",
+                font_screen_scale=1.3,
+            )
+            self._bind_drag(handle, which)
+            self._put(name, handle)
+        self._marker_res = res
+
+    _marker_res: float | None = None
+
+    # -- search ------------------------------------------------------------------------------------
+
+    def _draw_search(self) -> None:
+        session = self._session
+        grid = session.grid
+        res = float(grid.resolution)
+        frame = session.frame()
+        record = session.result.record if self.color_mode != "state" else None
+        colors = layers.search_colors(grid, frame, record, self.color_mode)
+        cells = self._handles.get("/map/cells")
+        if cells is not None:
+            cells.colors = colors
+        if frame.current is not None:
+            x, y, _ = layers.cell_point(grid, frame.current)
+            self._put(
+                "/search/current",
+                self._scene.add_box(
+                    "/search/current",
+                    color=layers.COLORS["current"],
+                    dimensions=(res, res, 0.05 * res),
+                    wireframe=True,
+                    position=(x, y, layers.Z.segment * res),
+                    cast_shadow=False,
+                    receive_shadow=False,
+                ),
+            )
+        else:
+            self._remove("/search/current")
+        self._draw_smoothing(grid, frame)
+        raw = frame.raw_path or frame.ant_best_path
+        self._lines("/paths/raw", layers.raw_path_dashes(grid, raw), "raw_path", 0.08 * res)
+        final = layers.polyline(frame.path, layers.Z.path * res)
+        self._lines("/paths/smoothed", layers.segments(final), "path", 0.12 * res)
+        if self.show_band:
+            vertices, faces = layers.band_mesh(session, frame)
+        else:
+            vertices, faces = np.zeros((0, 3), np.float32), np.zeros((0, 3), np.int32)
+        if len(faces):
+            self._put(
+                "/paths/band",
+                self._scene.add_mesh_simple(
+                    "/paths/band",
+                    vertices=vertices,
+                    faces=faces.astype(np.uint32),
+                    color=layers.COLORS["band"],
+                    opacity=0.35,
+                    side="double",
+                    cast_shadow=False,
+                    receive_shadow=False,
+                ),
+            )
+        else:
+            self._remove("/paths/band")
+        if self.show_footprint:
+            center = grid.cell_center(session.start)
+            outline = layers.segments(layers.robot_footprint(grid, center))
+        else:
+            outline = np.zeros((0, 2, 3), np.float32)
+        self._lines("/paths/footprint", outline, "footprint", 0.05 * res)
+
+    def _draw_smoothing(self, grid: GridMap, frame: Any) -> None:
+        res = float(grid.resolution)
+        layer = layers.smoothing_layer(grid, frame)
+        if layer is None:
+            for name in ("/search/segment", "/search/obstacle", "/search/kept"):
+                self._remove(name)
+            return
+        self._lines_rgb("/search/segment", layer.segment, layer.color, 0.12 * res)
+        self._lines("/search/kept", layers.segments(layer.kept), "path", 0.06 * res)
+        if layer.obstacle is not None:
+            x, y, _ = layer.obstacle
+            block = layers.OBSTACLE_HEIGHT * res
+            self._put(
+                "/search/obstacle",
+                self._scene.add_box(
+                    "/search/obstacle",
+                    color=layers.COLORS["decisive_obstacle"],
+                    dimensions=(1.08 * res, 1.08 * res, 1.08 * block),
+                    wireframe=True,
+                    position=(x, y, block / 2),
+                    cast_shadow=False,
+                    receive_shadow=False,
+                ),
+            )
+        else:
+            self._remove("/search/obstacle")
+
+    def _draw_compare(self) -> None:
+        session = self._session
+        result = session.compare_result
+        grid = session.grid
+        res = float(grid.resolution)
+        if result is None:
+            self._remove("/search/compare")
+            self._remove("/paths/compare")
+            return
+        points = layers.compare_closed_centers(grid, result.record)
+        if len(points):
+            self._put(
+                "/search/compare",
+                self._scene.add_point_cloud(
+                    "/search/compare",
+                    points=points,
+                    colors=np.array(layers.COLORS["compare_closed"], dtype=np.uint8),
+                    point_size=0.4 * res,
+                    point_shape="circle",
+                    point_shading="flat",
+                    precision=point_precision(points, res),
+                ),
+            )
+        else:
+            self._remove("/search/compare")
+        dashes = layers.raw_path_dashes(grid, result.raw_path, layers.Z.raw_path * res * 0.9)
+        self._lines("/paths/compare", dashes, "compare_raw_path", 0.07 * res)
+
+    def _draw_inspect(self) -> None:
+        grid = self._session.grid
+        chain = layers.chain_polyline(grid, self._session.inspected)
+        self._lines("/search/chain", layers.segments(chain), "chain", 0.1 * grid.resolution)
+
+    # -- pointer input -----------------------------------------------------------------------------
+
+    def _bind_pointer(self) -> None:
+        @self._scene.on_click()
+        def _(event: viser.SceneClickEvent) -> None:
+            cell = self.cell_at_ray(event.ray_origin, event.ray_direction)
+            if cell is not None:
+                self._app.act(event.client, lambda: self._session.click_cell(cell))
+
+        @self._scene.on_rect_select(modifier="shift")
+        def _(event: viser.SceneRectSelectEvent) -> None:
+            cells = self.cells_in_rect(event.client, event.screen_min, event.screen_max)
+            self._app.act(event.client, lambda: self._paint_rect(cells))
+
+    def _paint_rect(self, cells: list[tuple[int, int]]) -> None:
+        from viewer.errors import InvalidAction
+
+        mode = self._session.edit_mode
+        if mode not in ("add", "erase"):
+            raise InvalidAction(
+                f"Shift-drag paints obstacles, but the edit mode is {mode!r}: "
+                'choose "Add obstacles" or "Erase obstacles" first.'
+            )
+        if cells:
+            self._session.paint(cells, mode == "add")
+
+    def _bind_drag(self, handle: Any, which: str) -> None:
+        @handle.on_drag
+        async def _(event: viser.SceneNodeDragEvent[Any]) -> None:
+            # async: phases arrive in order on the event loop (sync callbacks race in the pool).
+            cell = self._drag_cell(event)
+            res = float(self._session.grid.resolution)
+            if event.phase == "update" and cell is not None:
+                event.target.position = marker_position(cell, res)
+            elif event.phase == "end":
+                setter = self._session.set_start if which == "start" else self._session.set_goal
+                target = cell
+                loop = asyncio.get_running_loop()
+                # The replan runs off the event loop so other tabs keep being served meanwhile.
+                if target is not None:
+                    await loop.run_in_executor(
+                        None, lambda: self._app.act(event.client, lambda: setter(target))
+                    )
+                self._app.request_render({"markers"})
+
+    def _drag_cell(self, event: Any) -> tuple[int, int] | None:
+        # The pointer ray runs from the camera through end_position (a point on the drag plane);
+        # meeting it with the floor gives the cell under the pointer whatever the view angle.
+        end = np.asarray(event.end_position, dtype=np.float64)
+        camera = getattr(event.client, "camera", None)
+        origin = None
+        if camera is not None:
+            try:
+                origin = np.asarray(camera.position, dtype=np.float64)
+            except Exception:  # camera not reported yet
+                origin = None
+        if origin is None or not np.all(np.isfinite(origin)) or np.allclose(origin, end):
+            origin = end + np.array([0.0, 0.0, 1.0])
+        return self.cell_at_ray(tuple(origin), tuple(end - origin))
+
+    def cell_at_ray(
+        self, origin: Sequence[float], direction: Sequence[float]
+    ) -> tuple[int, int] | None:
+        """The cell a pointer ray points at, or ``None`` off the map.
+
+        The ray is met first with the plane of the obstacle tops: if it lands on
+        an obstacle there, it hit that block's top face; otherwise it is met with
+        the floor (z = 0). So a click on a block selects the block even in an
+        oblique view.
+        """
+        from viewer import picking
+
+        grid = self._session.grid
+        top = picking.ray_to_cell(
+            origin, direction, grid, plane_z=layers.OBSTACLE_HEIGHT * float(grid.resolution)
+        )
+        if top is not None and bool(grid.occupancy[top[1], top[0]]):
+            return top
+        return picking.ray_to_cell(origin, direction, grid)
+
+    def cells_in_rect(
+        self,
+        client: viser.ClientHandle,
+        screen_min: Sequence[float],
+        screen_max: Sequence[float],
+    ) -> list[tuple[int, int]]:
+        """Cells whose centres the client's camera shows inside a screen rectangle (0..1)."""
+        from viewer import picking
+
+        camera = client.camera
+        return picking.rect_to_cells(
+            screen_min,
+            screen_max,
+            self._session.grid,
+            position=tuple(camera.position),
+            wxyz=tuple(camera.wxyz),
+            fov=camera.fov,
+            aspect=camera.aspect,
+        )
+
+    # -- handle bookkeeping ------------------------------------------------------------------------
+
+    def _put(self, name: str, handle: Any) -> None:
+        self._handles[name] = handle
+
+    def _remove(self, name: str) -> None:
+        handle = self._handles.pop(name, None)
+        if handle is not None:
+            handle.remove()
+
+    def _lines(self, name: str, segments: npt.NDArray[Any], color: str, thickness: float) -> None:
+        self._lines_rgb(name, segments, layers.COLORS[color], thickness)
+
+    def _lines_rgb(
+        self, name: str, segments: npt.NDArray[Any], rgb: tuple[int, int, int], thickness: float
+    ) -> None:
+        """Draw ``segments`` (N, 2, 3) under ``name``: re-assign an existing node, or add one."""
+        if len(segments) == 0:
+            self._remove(name)
+            return
+        points = np.asarray(segments, dtype=np.float32)
+        colors = np.broadcast_to(np.array(rgb, dtype=np.uint8), points.shape).copy()
+        existing = self._handles.get(name)
+        if existing is not None:
+            existing.points = points
+            existing.colors = colors
+            return
+        self._put(
+            name,
+            self._scene.add_line_segments(name, points=points, colors=colors, thickness=thickness),
+        )
+
+
+COLOR_MODES = layers.COLOR_MODES
+"""Colour modes of the search layer."""
+
+
+# -- pure drawing helpers (arrays in, arrays out) ----------------------------------------
+
+
+def point_precision(points: npt.NDArray[Any], res: float) -> Any:
+    """``"float16"`` when half precision keeps every point within 1 % of a cell, else ``"float32"``.
+
+    float16 halves the bytes, but loses whole cells past a few hundred metres
+    (VISER_NOTES.md B3), so it is used only where it is exact enough.
+    """
+    if len(points) == 0:
+        return "float16"
+    error = np.abs(points.astype(np.float16).astype(np.float64) - points).max()
+    return "float16" if error <= 0.01 * res else "float32"
+
+
+def unit_box(
+    width: float, depth: float, height: float
+) -> tuple[npt.NDArray[np.float32], npt.NDArray[np.uint32]]:
+    """Vertices and faces of a box centred at the origin (12 triangles, outward normals)."""
+    hx, hy, hz = width / 2, depth / 2, height / 2
+    vertices = np.array(
+        [[sx * hx, sy * hy, sz * hz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)],
+        dtype=np.float32,
+    )
+    faces = np.array(
+        [
+            [0, 1, 3], [0, 3, 2],  # x-
+            [4, 6, 7], [4, 7, 5],  # x+
+            [0, 4, 5], [0, 5, 1],  # y-
+            [2, 3, 7], [2, 7, 6],  # y+
+            [0, 2, 6], [0, 6, 4],  # z-
+            [1, 5, 7], [1, 7, 3],  # z+
+        ],
+        dtype=np.uint32,
+    )  # fmt: skip
+    return vertices, faces
+
+
+def axis_ticks(length: float, max_ticks: int = 8) -> list[float]:
+    """Round tick values from 0 to ``length`` metres, at most ``max_ticks + 1`` of them."""
+    if length <= 0:
+        return [0.0]
+    raw = length / max_ticks
+    magnitude = 10 ** math.floor(math.log10(raw))
+    step = next(m * magnitude for m in (1, 2, 5, 10) if m * magnitude >= raw)
+    count = math.floor(length / step + 1e-9)
+    return [round(i * step, 10) for i in range(count + 1)]
+
+
+def marker_position(cell: Sequence[int], res: float) -> tuple[float, float, float]:
+    """Where a start/goal sphere sits for ``cell``: over its centre, at the marker height."""
+    return ((int(cell[0]) + 0.5) * res, (int(cell[1]) + 0.5) * res, layers.Z.markers * res)
+
+
+def _tick_name(value: float) -> str:
+    return f"{value:g}".replace(".", "_").replace("-", "m")
