@@ -8,18 +8,30 @@ origin at the lower left; formats whose rows run top to bottom are flipped.
 """
 
 from maps.errors import MapFormatError
+from maps.generators import KINDS, connected, generate, pick_start_goal
+from maps.inflate import inflate
 from maps.library import library_names
+from maps.limits import DEFAULT_MAX_BYTES, DEFAULT_MAX_CELLS
 from maps.loader import FORMATS, load, open_map, save
 from maps.model import LoadedMap, Scenario, StartGoal
+from maps.movingai import load_scenarios
 
 __all__ = [
+    "DEFAULT_MAX_BYTES",
+    "DEFAULT_MAX_CELLS",
     "FORMATS",
+    "KINDS",
     "LoadedMap",
     "MapFormatError",
     "Scenario",
     "StartGoal",
+    "connected",
+    "generate",
+    "inflate",
     "library_names",
     "load",
+    "load_scenarios",
     "open_map",
+    "pick_start_goal",
     "save",
 ]
