@@ -1,0 +1,165 @@
+"""Run a suite (or a group of suites) end to end: plan, execute with progress, tabulate, report."""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from iastar.bench import machine
+from iastar.bench.report import Section, write_report
+from iastar.bench.runner import execute
+from iastar.bench.suite import BenchConfig, Suite, resolve
+
+
+@dataclass(frozen=True)
+class BenchOutcome:
+    """What :func:`run_bench` did."""
+
+    sections: list[Section]
+    """One per suite that ran, in order."""
+    interrupted: bool
+    """Ctrl-C cut the run short."""
+    skipped: list[str]
+    """Suites that never started."""
+    wall_s: float
+    """Wall time of everything, seconds."""
+    files: list[Path]
+    """Report files written (empty without ``out``)."""
+
+
+def run_bench(
+    name: str,
+    config: BenchConfig,
+    *,
+    out: Path | None = None,
+    command: str = "iastar bench",
+    progress: bool = False,
+    console: Any | None = None,
+) -> BenchOutcome:
+    """Run the suite(s) ``name`` stands for, and write a report folder when ``out`` is given.
+
+    Parameters
+    ----------
+    name : str
+        A suite or group name (``iastar.bench.SUITES``, ``iastar.bench.GROUPS``).
+    config : BenchConfig
+        Workers, limit, repeats, folder, seed, engine, charts.
+    out : Path, optional
+        Report folder.
+    command : str, optional
+        The command line, recorded in the report.
+    progress : bool, optional
+        Show a rich progress bar with the time left (on ``console``'s stream).
+    console : rich.console.Console, optional
+        Where the progress bar goes (default: stderr).
+
+    Returns
+    -------
+    BenchOutcome
+
+    Raises
+    ------
+    LookupError
+        ``name`` is no suite.
+    FileNotFoundError
+        ``movingai`` found no maps in ``config.movingai_dir``.
+    """
+    suites = resolve(name)
+    started = time.perf_counter()
+    sections: list[Section] = []
+    skipped: list[str] = []
+    interrupted = False
+    bar = _progress(console) if progress else None
+    try:
+        if bar is not None:
+            bar.start()
+        for index, suite in enumerate(suites):
+            if interrupted:
+                skipped.append(suite.name)
+                continue
+            try:
+                plan = suite.build(config)
+            except KeyboardInterrupt:
+                interrupted = True
+                skipped.extend(s.name for s in suites[index:])
+                break
+            task = None
+            if bar is not None:
+                task = bar.add_task(suite.name, total=len(plan.queries))
+
+            def advance(n: int, task: Any = task) -> None:
+                if bar is not None and task is not None:
+                    bar.advance(task, n)
+
+            execution = execute(
+                plan.queries,
+                workers=config.workers,
+                engine=config.engine,
+                chunk_size=suite.chunk_size,
+                on_progress=advance,
+            )
+            interrupted = interrupted or execution.interrupted
+            output = suite.tabulate(plan, execution.records, execution, config)
+            sections.append(Section(suite, plan, execution, output))
+    finally:
+        if bar is not None:
+            bar.stop()
+    wall_s = time.perf_counter() - started
+    files: list[Path] = []
+    if out is not None:
+        out.mkdir(parents=True, exist_ok=True)
+        for section in sections:
+            _draw(section, out, config)
+        files = write_report(
+            out,
+            sections,
+            command=command,
+            machine=machine.describe(config.engine),
+            wall_s=wall_s,
+            interrupted=interrupted,
+            skipped=skipped,
+        )
+    return BenchOutcome(sections, interrupted, skipped, wall_s, files)
+
+
+def _draw(section: Section, out: Path, config: BenchConfig) -> None:
+    from iastar.bench import charts
+
+    suite: Suite = section.suite
+    if suite.chart is None or not section.execution.records:
+        return
+    if not config.charts:
+        section.chart_note = "Charts skipped (--no-charts)."
+        return
+    if not charts.available():
+        section.chart_note = (
+            "Charts skipped: matplotlib is not installed (pip install 'iastar[plots]')."
+        )
+        return
+    section.charts = suite.chart(section.plan, section.execution.records, out)
+
+
+def _progress(console: Any | None) -> Any:
+    from rich.console import Console
+    from rich.progress import (
+        BarColumn,
+        MofNCompleteColumn,
+        Progress,
+        TextColumn,
+        TimeElapsedColumn,
+        TimeRemainingColumn,
+    )
+
+    return Progress(
+        TextColumn("{task.description:<15}"),
+        BarColumn(),
+        MofNCompleteColumn(),
+        TextColumn("elapsed"),
+        TimeElapsedColumn(),
+        TextColumn("left"),
+        TimeRemainingColumn(),
+        console=console or Console(stderr=True),
+        transient=False,
+    )
