@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import itertools
 import math
+from pathlib import Path
 
 import numpy as np
 import numpy.typing as npt
@@ -293,3 +294,59 @@ def test_errors_raise_at_the_call_not_at_next() -> None:
         theta_star_events(grid, (0, 0), (1, 0))
     with pytest.raises(StartOutOfBounds, match=r"\(2, 0\)"):
         theta_star_events(grid, (2, 0), (0, 0))
+
+
+def movingai_scenarios(
+    movingai_dir: Path, name: str, every: int, max_bucket: int
+) -> tuple[GridMap, list[tuple[Cell, Cell, float]]]:
+    """The map and every ``every``-th scenario up to ``max_bucket`` (a test-local reader).
+
+    Each scenario is ``(start, goal, bound)``, ``bound`` the printed optimal
+    length plus one unit of its last printed decimal (some files truncate).
+
+    Read here rather than through ``maps`` so that the oracle does not share
+    the loader under test elsewhere; passable are ``.``, ``G`` and ``S``.
+    """
+    text = (movingai_dir / f"{name}.map").read_text().splitlines()
+    start_row = next(i for i, line in enumerate(text) if line.strip() == "map") + 1
+    height = int(next(line.split()[1] for line in text if line.startswith("height")))
+    rows_top_down = [line.rstrip("\r\n") for line in text[start_row : start_row + height]]
+    passable = np.array([[ch in ".GS" for ch in row] for row in rows_top_down])
+    grid = GridMap(~passable[::-1])  # Moving AI's first row is the top one
+    rows = []
+    lines = (movingai_dir / f"{name}.map.scen").read_text().splitlines()
+    for line in lines:
+        fields = line.split()
+        if len(fields) != 9 or int(fields[0]) > max_bucket:
+            continue
+        sx, sy, gx, gy = (int(v) for v in fields[4:8])
+        # Moving AI counts y from the top row; ours from the bottom (ALGORITHM.md §1).
+        # Older scenario files print 5 decimals, newer ones 8, some truncated: one unit of slack.
+        decimals = len(fields[8].partition(".")[2])
+        optimal = float(fields[8]) + 10.0**-decimals + 1e-9
+        rows.append(((sx, grid.height - 1 - sy), (gx, grid.height - 1 - gy), optimal))
+    return grid, rows[::every]
+
+
+def check_against_movingai(grid: GridMap, scenarios: list[tuple[Cell, Cell, float]]) -> None:
+    for start, goal, optimal in scenarios:
+        finished = finish(list(theta_star_events(grid, start, goal)))
+        assert finished.status is SearchStatus.FOUND, (start, goal)
+        path = finished.raw_path
+        assert all(line_of_sight(grid.blocked, a, b) for a, b in itertools.pairwise(path))
+        length = polyline_length(path, 1.0)
+        # ``optimal`` is the printed no-corner-cutting optimum plus its rounding slack.
+        assert math.dist(start, goal) - 1e-9 <= length <= optimal, (start, goal)
+
+
+def test_never_longer_than_movingai_optimal_lengths(movingai_dir: Path) -> None:
+    grid, scenarios = movingai_scenarios(movingai_dir, "arena2", every=7, max_bucket=6)
+    assert len(scenarios) >= 8
+    check_against_movingai(grid, scenarios)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["arena2", "ht_chantry", "Boston_0_256"])
+def test_never_longer_than_movingai_optimal_lengths_long(movingai_dir: Path, name: str) -> None:
+    grid, scenarios = movingai_scenarios(movingai_dir, name, every=25, max_bucket=10_000)
+    check_against_movingai(grid, scenarios)
