@@ -142,8 +142,9 @@ def open_map(
 
 def _open_library(name: str, *, format: str | None, **options: Any) -> LoadedMap:
     item = library.entry(name)
-    options.setdefault("resolution", item.resolution)
     kind = _format_for_read(item.path, format)
+    if kind in ("text", "image", "npy"):  # formats that carry no resolution of their own
+        options.setdefault("resolution", item.resolution)
     module = importlib.import_module(_MODULES[kind])
     loaded: LoadedMap = module.read(item.path, **options)
     pairs = item.pairs or loaded.pairs
