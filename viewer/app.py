@@ -107,7 +107,7 @@ class ViewerApp:
         self.server.gui.configure_theme(control_width="large", dark_mode=False)
 
         self._lock = threading.Condition()
-        self._pending: set[str] = set(CHANGE_FLAGS)
+        self._pending: set[str] = set()
         self._stopping = False
         self._rendered_revision = -1
         self._renders = 0

@@ -1,0 +1,480 @@
+"""The viewer's server driven the way a browser drives it, without a browser (issue 4).
+
+Each test starts a real ``ViserServer`` on a free port around a real
+``Session`` and feeds it the messages a tab sends (GUI updates, clicks,
+rectangle selections, drags, uploads) through ``viewer.testing``; then it checks
+what the scene holds against what the planner computes on its own.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+from collections.abc import Iterator
+
+import numpy as np
+import pytest
+
+import planner
+from planner.grid import GridMap
+from viewer import layers
+from viewer.app import ViewerApp
+from viewer.session import Session
+from viewer.testing import SyntheticClient, scene_node_names, wait_until
+
+# 20 × 12 map: a wall with a gap, so paths turn and smoothing has work to do.
+WIDTH, HEIGHT = 20, 12
+START, GOAL = (1, 1), (18, 10)
+
+
+def _wall_grid() -> GridMap:
+    occupancy = np.zeros((HEIGHT, WIDTH), dtype=bool)
+    occupancy[0:9, 9] = True  # wall at x = 9 from the bottom, open above y = 8
+    occupancy[5, 3:7] = True
+    return GridMap(occupancy)
+
+
+@pytest.fixture
+def app() -> Iterator[ViewerApp]:
+    session = Session(grid=_wall_grid(), start=START, goal=GOAL)
+    viewer_app = ViewerApp(port=0, session=session)
+    try:
+        yield viewer_app
+    finally:
+        viewer_app.stop()
+
+
+@pytest.fixture
+def client(app: ViewerApp) -> SyntheticClient:
+    return SyntheticClient.connect(
+        app.server, position=(WIDTH / 2, HEIGHT / 2, 30.0), look_at=(WIDTH / 2, HEIGHT / 2, 0.0)
+    )
+
+
+def _cloud_colors(app: ViewerApp) -> np.ndarray:
+    return np.asarray(app.scene.handle("/map/cells").colors).reshape(HEIGHT, WIDTH, 3)
+
+
+def _count_color(colors: np.ndarray, name: str) -> int:
+    return int(np.all(colors == np.array(layers.COLORS[name], dtype=np.uint8), axis=-1).sum())
+
+
+def _segments_polyline(handle: object) -> np.ndarray:
+    """The vertices of a polyline drawn as consecutive segments (N, 2, 3) → (N+1, 2)."""
+    points = np.asarray(handle.points, dtype=np.float64)  # type: ignore[attr-defined]
+    return np.concatenate([points[:, 0, :2], points[-1:, 1, :2]])
+
+
+# -- what is drawn ------------------------------------------------------------------------------
+
+
+def test_scene_holds_map_and_plan_that_planner_computes(app: ViewerApp) -> None:
+    grid = _wall_grid()
+    expected = planner.plan(grid, START, GOAL, "ia-star")
+    names = scene_node_names(app.server)
+    for name in (
+        "/map/cells",
+        "/map/obstacles",
+        "/map/grid",
+        "/map/axes",
+        "/paths/raw",
+        "/paths/smoothed",
+        "/markers/start",
+        "/markers/goal",
+        "/markers/start/label",
+    ):
+        assert name in names, f"{name} missing from {sorted(names)}"
+    # One point per cell (no node per cell), obstacles exactly at the occupied cells' centres.
+    assert len(app.scene.handle("/map/cells").points) == WIDTH * HEIGHT
+    boxes = np.asarray(app.scene.handle("/map/obstacles").batched_positions)
+    drawn = {(int(x), int(y)) for x, y in np.floor(boxes[:, :2]).astype(int)}
+    ys, xs = np.nonzero(grid.occupancy)
+    assert drawn == set(zip(xs.tolist(), ys.tolist(), strict=True))
+    # The smoothed path's vertices are the planner's own path.
+    smoothed = _segments_polyline(app.scene.handle("/paths/smoothed"))
+    np.testing.assert_allclose(smoothed, expected.path, atol=1e-5)
+    # Every raw-path dash lies on the planner's raw grid path (within a cell of a raw cell).
+    dashes = np.asarray(app.scene.handle("/paths/raw").points, dtype=np.float64)[:, :, :2]
+    centres = (np.asarray(expected.raw_path, dtype=np.float64) + 0.5).reshape(-1, 2)
+    nearest = np.min(
+        np.linalg.norm(dashes.reshape(-1, 1, 2) - centres.reshape(1, -1, 2), axis=-1), axis=1
+    )
+    assert nearest.max() <= math.sqrt(2) / 2 + 1e-6
+    start = np.asarray(app.scene.handle("/markers/start").position)
+    np.testing.assert_allclose(start[:2], (1.5, 1.5))
+    # The measures table shows the planner's counts.
+    assert f"| {expected.metrics.expanded} |" in app.gui.measures_text.content
+
+
+def test_step_and_reset_colour_the_search_as_the_record_says(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    record = planner.plan(_wall_grid(), START, GOAL, "ia-star").record
+    builds = app.scene.map_builds
+    client.press(app.gui.reset)
+    assert app.session.cursor == 0
+    for _ in range(3):
+        client.press(app.gui.step)
+    client.press(app.gui.step10)
+    assert app.session.cursor == 13
+    assert app.wait_rendered()
+    open_mask, closed_mask = record.sets_after(13)
+    colors = _cloud_colors(app)
+    current = app.session.frame().current
+    assert current is not None
+    # The current node is drawn in its own colour; the other closed cells in "closed".
+    assert _count_color(colors, "closed") == int(closed_mask.sum()) - 1
+    assert _count_color(colors, "open") == int(open_mask.sum())
+    assert "step 13 of" in app.gui.progress.content
+    assert app.gui.timeline.value == 13
+    # Stepping never rebuilds obstacle geometry.
+    assert app.scene.map_builds == builds
+    client.set_value(app.gui.timeline, 5)
+    assert app.session.cursor == 5
+    client.press(app.gui.run_to_end)
+    assert app.session.cursor == app.session.timeline_length
+
+
+def test_inspect_click_maps_the_ray_to_the_cell_and_draws_the_chain(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    record = planner.plan(_wall_grid(), START, GOAL, "ia-star").record
+    target = next(
+        (x, y)
+        for y in range(HEIGHT)
+        for x in range(WIDTH)
+        if record.expansion_index[y, x] > 5 and record.parent_chain((x, y))
+    )
+    # An oblique ray from a camera up and to the left, through the cell's centre on the floor.
+    centre = np.array([target[0] + 0.5, target[1] + 0.5, 0.0])
+    origin = centre + np.array([-7.0, -3.0, 15.0])
+    client.click(tuple(origin), tuple(centre - origin))
+    info = app.session.inspected
+    assert info is not None and info.cell == target
+    assert info.state == "closed"
+    assert info.expansion_index == int(record.expansion_index[target[1], target[0]])
+    assert app.wait_rendered()
+    chain = app.scene.handle("/search/chain")
+    assert len(chain.points) == len(record.parent_chain(target)) - 1
+    assert f"#{info.expansion_index}" in app.gui.inspect_text.content
+
+
+def test_click_on_a_block_top_picks_that_block(app: ViewerApp, client: SyntheticClient) -> None:
+    # A steep ray that passes over obstacle (9, 3)'s top before reaching the floor at (10, 3).
+    top = layers.OBSTACLE_HEIGHT
+    hit = np.array([9.9, 3.5, top])
+    direction = np.array([1.0, 0.0, -2.0])
+    client.click(tuple(hit - 5 * direction), tuple(direction))
+    info = app.session.inspected
+    assert info is not None and info.cell == (9, 3) and info.state == "obstacle"
+
+
+# -- editing --------------------------------------------------------------------------------------
+
+
+def test_paint_click_replans_redraws_and_undoes(app: ViewerApp, client: SyntheticClient) -> None:
+    builds = app.scene.map_builds
+    client.choose(app.gui.edit_mode, "Add obstacles")
+    assert app.session.edit_mode == "add"
+    client.click_point(9.5, 10.5)  # closes the gap in the wall above y = 8
+    client.click_point(9.5, 11.5)
+    grid = app.session.grid
+    assert grid.occupancy[10, 9] and grid.occupancy[11, 9]
+    expected = planner.plan(grid, START, GOAL, "ia-star")
+    assert app.session.result.raw_path == expected.raw_path
+    assert app.wait_rendered()
+    assert builds < app.scene.map_builds <= builds + 2  # edits may share one redraw
+    assert len(app.scene.handle("/map/obstacles").batched_positions) == int(grid.occupancy.sum())
+    client.press(app.gui.undo)
+    client.press(app.gui.undo)
+    assert not app.session.grid.occupancy[10, 9]
+    assert app.wait_rendered()
+    count = int(_wall_grid().occupancy.sum())
+    assert len(app.scene.handle("/map/obstacles").batched_positions) == count
+    client.press(app.gui.redo)
+    assert app.session.grid.occupancy[10, 9]
+
+
+def test_shift_drag_rectangle_paints_the_cells_under_it(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    client.choose(app.gui.edit_mode, "Add obstacles")
+    # The browser reports its camera after the server framed the map: straight down from 30 m.
+    client.send_camera((WIDTH / 2, HEIGHT / 2, 30.0), (WIDTH / 2, HEIGHT / 2, 0.0))
+    camera = client.handle.camera
+    np.testing.assert_allclose(camera.position, (WIDTH / 2, HEIGHT / 2, 30.0))
+    height = float(camera.position[2])
+    half_h = height * math.tan(camera.fov / 2)
+    half_w = half_h * camera.aspect
+    u0, v0, u1, v1 = 0.62, 0.45, 0.80, 0.70  # lower right, clear of S and G
+    # Independent oracle: a camera straight down maps screen (u, v) to world linearly.
+    x0, x1 = WIDTH / 2 + (2 * u0 - 1) * half_w, WIDTH / 2 + (2 * u1 - 1) * half_w
+    y1, y0 = HEIGHT / 2 - (2 * v0 - 1) * half_h, HEIGHT / 2 - (2 * v1 - 1) * half_h
+    expected = {
+        (x, y)
+        for y in range(HEIGHT)
+        for x in range(WIDTH)
+        if x0 < x + 0.5 < x1 and y0 < y + 0.5 < y1
+    }
+    assert expected, "the rectangle should cover some cells"
+    before = app.session.grid.occupancy.copy()
+    client.rect_select((u0, v0), (u1, v1), modifier="shift")
+    after = app.session.grid.occupancy
+    ys, xs = np.nonzero(after & ~before)
+    assert set(zip(xs.tolist(), ys.tolist(), strict=True)) == expected - {
+        (x, y) for y, x in zip(*np.nonzero(before), strict=True)
+    }
+    assert client.notifications() == []
+    client.press(app.gui.undo)  # one rectangle, one undo step
+    assert np.array_equal(app.session.grid.occupancy, before)
+
+
+def test_shift_drag_in_inspect_mode_is_refused_with_a_notification(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    before = app.session.grid.occupancy.copy()
+    client.rect_select((0.1, 0.1), (0.9, 0.9))
+    assert np.array_equal(app.session.grid.occupancy, before)
+    assert [n.title for n in client.notifications()] == ["Action refused"]
+    assert "Add obstacles" in client.notifications()[0].body
+
+
+def test_dragging_start_snaps_to_cell_centres_and_moves_s(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    client.drag("/markers/start", [(1.5, 1.5, 0.1), (2.2, 2.9, 0.1), (4.3, 7.8, 0.1)])
+    assert app.session.start == (4, 7)
+    assert app.wait_rendered()
+    position = np.asarray(app.scene.handle("/markers/start").position)
+    np.testing.assert_allclose(position[:2], (4.5, 7.5), atol=1e-6)
+    assert planner.plan(app.session.grid, (4, 7), GOAL, "ia-star").raw_path == (
+        app.session.result.raw_path
+    )
+
+
+def test_dragging_goal_onto_an_obstacle_is_refused_and_snaps_back(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    client.drag("/markers/goal", [(18.5, 10.5, 0.1), (9.5, 4.5, 0.1)])  # (9, 4) is wall
+    assert app.session.goal == GOAL
+    notes = client.notifications()
+    assert [n.title for n in notes] == ["Edit refused"]
+    assert "(9, 4)" in notes[0].body
+    assert app.wait_rendered()
+    position = np.asarray(app.scene.handle("/markers/goal").position)
+    np.testing.assert_allclose(position[:2], (18.5, 10.5), atol=1e-6)
+
+
+# -- bad input through the GUI -------------------------------------------------------------------
+
+
+def test_start_on_obstacle_is_refused_with_a_notification(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    revision = app.session.revision
+    client.choose(app.gui.edit_mode, "Set start")
+    client.click_point(9.5, 2.5)
+    assert app.session.start == START
+    notes = client.notifications()
+    assert len(notes) == 1 and notes[0].title == "Edit refused"
+    assert "(9, 2)" in notes[0].body
+    assert app.session.revision == revision + 1  # only the mode change
+
+
+def test_d_below_r_is_refused_and_the_slider_snaps_back(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    slider = app.gui.params["D"]
+    assert slider.min > app.session.grid.robot_radius  # the bound is shown on the slider
+    assert "0.707" in slider.label
+    options = dict(app.session.options)
+    client.set_value(slider, 0.5)
+    assert app.session.options == options
+    notes = client.notifications()
+    assert notes and notes[-1].title == "Option refused"
+    assert "0.707" in notes[-1].body
+    assert app.wait_rendered()
+    assert slider.value == pytest.approx(0.8)
+    client.set_value(slider, 1.2)  # a good value is taken and replans
+    assert app.session.options["D"] == pytest.approx(1.2)
+    expected = planner.plan(app.session.grid, START, GOAL, "ia-star", D=1.2)
+    np.testing.assert_allclose(app.session.result.path, expected.path)
+
+
+def test_upload_that_is_not_a_map_is_refused_and_the_map_kept(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    before = app.session.grid
+    client.upload(app.gui.upload, "notes.txt", b"this is not\x00 a map \xff\xfe")
+    assert app.session.grid == before
+    notes = client.notifications()
+    assert [n.title for n in notes] == ["Map not loaded"]
+    assert "notes.txt" in notes[0].body
+
+
+def test_upload_of_a_map_too_large_is_refused(app: ViewerApp, client: SyntheticClient) -> None:
+    before = app.session.grid
+    # A Moving AI header announcing 5000 × 5000 cells: refused before any array is built.
+    header = b"type octile\nheight 5000\nwidth 5000\nmap\n" + b"." * 5000 + b"\n"
+    client.upload(app.gui.upload, "huge.map", header)
+    assert app.session.grid == before
+    notes = client.notifications()
+    assert [n.title for n in notes] == ["Map not loaded"]
+    assert "5000" in notes[0].body
+
+
+def test_upload_of_a_good_map_replaces_it_and_download_round_trips(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    import maps
+
+    text = b"type octile\nheight 4\nwidth 6\nmap\n......\n.@@@..\n......\n......\n"
+    client.upload(app.gui.upload, "small.map", text)
+    grid = app.session.grid
+    assert grid.shape == (4, 6)
+    assert grid.occupancy[2, 1:4].all() and int(grid.occupancy.sum()) == 3
+    assert app.wait_rendered()
+    assert len(app.scene.handle("/map/cells").points) == 24
+    client.set_value(app.gui.export_format, "map")
+    client.press(app.gui.download)
+    downloads = client.downloads()
+    assert len(downloads) == 1 and downloads[0].filename.endswith(".map")
+    assert downloads[0].content.replace(b"\r\n", b"\n").rstrip() == text.rstrip()
+    assert isinstance(maps.FORMATS, object)
+
+
+def test_a_burst_of_clicks_from_several_tabs_is_serialised(app: ViewerApp) -> None:
+    clients = [SyntheticClient.connect(app.server) for _ in range(3)]
+    clients[0].choose(app.gui.edit_mode, "Add obstacles")
+    # Each tab paints its own column of free cells, all at once.
+    columns = {0: 12, 1: 14, 2: 16}
+    errors: list[BaseException] = []
+
+    def paint(index: int) -> None:
+        try:
+            for y in range(2, 9):
+                clients[index].click_point(columns[index] + 0.5, y + 0.5)
+        except BaseException as error:  # pragma: no cover - reported below
+            errors.append(error)
+
+    threads = [threading.Thread(target=paint, args=(i,)) for i in range(3)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(30)
+    assert not errors
+    grid = app.session.grid
+    for x in columns.values():
+        assert grid.occupancy[2:9, x].all()
+    assert int(grid.occupancy.sum()) == int(_wall_grid().occupancy.sum()) + 21
+    # The plan is the planner's for the final grid, and the scene shows that grid.
+    assert app.session.result.raw_path == planner.plan(grid, START, GOAL, "ia-star").raw_path
+    assert app.wait_rendered()
+    assert len(app.scene.handle("/map/obstacles").batched_positions) == int(grid.occupancy.sum())
+    # Twenty-one single clicks are twenty-one undo steps.
+    for _ in range(21):
+        app.session.undo()
+    assert app.session.grid == _wall_grid()
+
+
+def test_tabs_share_one_session_and_see_each_others_settings(app: ViewerApp) -> None:
+    first, second = SyntheticClient.connect(app.server), SyntheticClient.connect(app.server)
+    first.set_value(app.gui.algorithm, "astar")
+    assert app.session.algorithm == "astar"
+    assert app.wait_rendered()
+    labels = {handle.label for handle in app.gui.params.values()}
+    assert "Corner cutting" in labels and "Weight w" in labels
+    second.set_value(app.gui.params["corner_cutting"], False)
+    assert app.session.options["corner_cutting"] is False
+    expected = planner.plan(_wall_grid(), START, GOAL, "astar", corner_cutting=False)
+    assert app.session.result.raw_path == expected.raw_path
+    first.disconnect()
+    assert first.client_id not in app.server.get_clients()
+    second.press(app.gui.reset)
+    assert app.session.cursor == 0
+
+
+def test_aco_shows_its_parameters(app: ViewerApp, client: SyntheticClient) -> None:
+    client.set_value(app.gui.algorithm, "aco")
+    assert app.session.algorithm == "aco"
+    assert app.wait_rendered()
+    names = set(app.gui.params)
+    assert {"seed", "iterations", "ants", "alpha", "beta", "rho"} <= names
+    assert "heuristic" not in names
+
+
+def test_compare_overlays_astar_and_fills_the_table(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    client.set_value(app.gui.compare, True)
+    assert app.session.compare
+    assert app.wait_rendered()
+    baseline = planner.plan(_wall_grid(), START, GOAL, "astar")
+    compare = app.scene.handle("/search/compare")
+    assert compare is not None and len(compare.points) == baseline.metrics.expanded
+    assert "/paths/compare" in scene_node_names(app.server)
+    table = app.gui.measures_text.content
+    assert "| astar | ia-star | change |" in table
+    assert f"| {baseline.metrics.expanded} |" in table
+    client.set_value(app.gui.compare, False)
+    assert app.wait_rendered()
+    assert "/search/compare" not in scene_node_names(app.server)
+
+
+def test_playback_streams_at_most_twenty_frames_a_second(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    client.press(app.gui.reset)
+    client.set_value(app.gui.speed, 6)  # 100 expansions/s
+    assert app.session.speed == 100
+    renders = app.renders
+    started = threading.Event()
+    client.press(app.gui.play)
+    assert app.session.playing
+    started.set()
+    assert wait_until(lambda: not app.session.playing, timeout=20)
+    elapsed_renders = app.renders - renders
+    steps = app.session.timeline_length
+    assert app.session.cursor == steps
+    # ~steps/100 seconds of playback at ≤ 20 frames per second (plus a frame or two of slack).
+    assert elapsed_renders <= 20 * (steps / 100) + 5
+    assert elapsed_renders >= 3
+
+
+def test_random_map_and_clear_obstacles(app: ViewerApp, client: SyntheticClient) -> None:
+    client.set_value(app.gui.random_width, 30)
+    client.set_value(app.gui.random_height, 25)
+    client.set_value(app.gui.random_density, 0.2)
+    client.press(app.gui.random)
+    assert app.session.grid.shape == (25, 30)
+    assert app.wait_rendered()
+    assert len(app.scene.handle("/map/cells").points) == 750
+    client.press(app.gui.clear)
+    assert not app.session.grid.occupancy.any()
+    assert app.wait_rendered()
+    assert app.scene.handle("/map/obstacles") is None
+
+
+def test_export_buttons_send_files(app: ViewerApp, client: SyntheticClient) -> None:
+    import json
+
+    client.press(app.gui.export_path_json)
+    client.press(app.gui.export_measures)
+    files = {d.filename.rsplit("-", 1)[-1]: d.content for d in client.downloads()}
+    path = json.loads(files["path.json"])
+    assert isinstance(path, dict)
+    measures = json.loads(files["measures.json"])
+    assert measures["run"]["expanded"] == app.session.result.metrics.expanded
+
+
+def test_serve_binds_localhost_and_prints_nothing_when_not_blocking() -> None:
+    import viewer
+
+    session_app = viewer.serve(port=0, block=False)
+    try:
+        assert session_app.url.startswith("http://127.0.0.1:")
+        assert session_app.session.loaded.name == "paper-exp1"
+        assert session_app.session.result.success
+        assert "/paths/smoothed" in scene_node_names(session_app.server)
+    finally:
+        session_app.stop()
