@@ -1,0 +1,130 @@
+"""Exports read back: path JSON/CSV, measures, the map in single-file formats, the GLB scene."""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import trimesh
+
+import maps
+from planner.grid import GridMap
+from viewer import exports
+from viewer.errors import InvalidAction
+from viewer.session import Session
+
+
+@pytest.fixture
+def session() -> Session:
+    occupancy = np.zeros((10, 12), dtype=bool)
+    occupancy[2:8, 5] = True
+    return Session(grid=GridMap(occupancy), start=(1, 1), goal=(10, 8))
+
+
+def test_path_json_carries_both_paths(session: Session) -> None:
+    name, data = exports.export(session, "path_json")
+    assert name.endswith("-path.json")
+    document = json.loads(data)
+    assert [tuple(c) for c in document["raw_path_cells"]] == list(session.result.raw_path)
+    np.testing.assert_allclose(document["path_m"], session.result.path)
+    assert document["start"] == [1, 1] and document["goal"] == [10, 8]
+    assert document["resolution_m"] == 1.0 and document["success"] is True
+
+
+def test_path_csv_rows_match_the_paths(session: Session) -> None:
+    _, data = exports.export(session, "path.csv")
+    rows = list(csv.DictReader(io.StringIO(data.decode())))
+    raw = [r for r in rows if r["kind"] == "raw"]
+    final = [r for r in rows if r["kind"] == "path"]
+    assert [(int(r["cell_x"]), int(r["cell_y"])) for r in raw] == list(session.result.raw_path)
+    for row, cell in zip(raw, session.result.raw_path, strict=True):
+        assert (float(row["x_m"]), float(row["y_m"])) == session.grid.cell_center(cell)
+    np.testing.assert_array_equal(
+        [[float(r["x_m"]), float(r["y_m"])] for r in final], session.result.path
+    )
+
+
+def test_measures_json_with_compare_has_the_relative_change(session: Session) -> None:
+    session.set_compare(True)
+    _, data = exports.export(session, "measures_json")
+    document = json.loads(data)
+    ours = session.result.metrics.as_dict()
+    theirs = session.compare_result.metrics.as_dict()
+    assert document["run"]["expanded"] == ours["expanded"]
+    assert document["baseline"]["algorithm"] == "astar"
+    for key, change in document["relative_change"].items():
+        if theirs[key] == 0:
+            assert change is None
+        else:
+            assert change == pytest.approx((ours[key] - theirs[key]) / theirs[key])
+    rows = exports.measure_rows(session.result, session.compare_result)
+    assert [r[0] for r in rows][:2] == ["Planning time (ms)", "Nodes expanded"]
+    assert rows[1][1:3] == [str(theirs["expanded"]), str(ours["expanded"])]
+    assert rows[-1][0] == "Success"
+
+
+def test_measures_json_without_compare_has_no_baseline(session: Session) -> None:
+    document = json.loads(exports.export(session, "measures")[1])
+    assert "baseline" not in document and document["run"]["success"] is True
+    assert document["run"]["obstacle_rate"] == pytest.approx(session.obstacle_rate)
+
+
+def test_unknown_export_is_refused(session: Session) -> None:
+    with pytest.raises(InvalidAction, match="'pdf'"):
+        exports.export(session, "pdf")
+
+
+@pytest.mark.parametrize("fmt", ["txt", "map", "png", "npy", "json"])
+def test_exported_maps_load_back_with_the_edits_and_current_start_goal(
+    session: Session, fmt: str, tmp_path: Path
+) -> None:
+    session.paint([(8, 8), (9, 8)], True)
+    session.set_start((0, 9))
+    name, data = session.export_map(fmt)
+    assert name.endswith("." + fmt)
+    path = tmp_path / name
+    path.write_bytes(data)
+    loaded = maps.open_map(path)
+    np.testing.assert_array_equal(loaded.grid.occupancy, session.grid.occupancy)
+    if loaded.pairs:  # formats with room for pairs keep the current S/G first
+        assert (loaded.pairs[0].start, loaded.pairs[0].goal) == (session.start, session.goal)
+
+
+def test_an_exported_map_uploads_back_identically(session: Session) -> None:
+    session.paint([(8, 8)], True)
+    grid = session.grid
+    name, data = session.export_map("txt")
+    session.load_upload(name, data)
+    np.testing.assert_array_equal(session.grid.occupancy, grid.occupancy)
+
+
+def test_glb_scene_loads_back_with_the_expected_geometry(session: Session) -> None:
+    name, data = exports.export(session, "glb")
+    assert name.endswith("-scene.glb") and data[:4] == b"glTF"
+    scene = trimesh.load(io.BytesIO(data), file_type="glb")
+    assert isinstance(scene, trimesh.Scene)
+    assert set(scene.geometry) == {"floor", "obstacles", "raw_path", "path", "start", "goal"}
+    obstacles = int(session.grid.occupancy.sum())
+    assert len(scene.geometry["obstacles"].faces) == 12 * obstacles
+    raw_segments = len(session.result.raw_path) - 1
+    assert len(scene.geometry["raw_path"].faces) == 12 * raw_segments
+    assert len(scene.geometry["path"].faces) == 12 * (len(session.result.path) - 1)
+    lo, hi = scene.geometry["obstacles"].bounds
+    np.testing.assert_allclose(lo, [5, 2, 0])
+    np.testing.assert_allclose(hi, [6, 8, 1])
+    start = scene.geometry["start"].bounds.mean(axis=0)
+    np.testing.assert_allclose(start[:2], session.grid.cell_center(session.start), atol=1e-6)
+
+
+def test_glb_of_an_unreachable_goal_has_no_paths() -> None:
+    occupancy = np.zeros((5, 5), dtype=bool)
+    occupancy[:, 2] = True
+    session = Session(grid=GridMap(occupancy), start=(0, 0), goal=(4, 4))
+    assert not session.result.success
+    scene = trimesh.load(io.BytesIO(exports.scene_glb(session)[1]), file_type="glb")
+    assert "raw_path" not in scene.geometry and "path" not in scene.geometry
+    assert len(scene.geometry["obstacles"].faces) == 12 * 5
