@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import numpy.typing as npt
@@ -24,14 +25,16 @@ import numpy.typing as npt
 from planner.grid import Cell, GridMap
 
 FloatArray = npt.NDArray[np.float64]
+Vector = Sequence[float] | npt.NDArray[np.floating[Any]]
+"""Three (or two, or four) numbers: a tuple, a list or a numpy array."""
 
 _PARALLEL = 1e-12
 """A ray whose z-direction is smaller than this never meets the floor."""
 
 
 def ray_to_cell(
-    origin: Sequence[float],
-    direction: Sequence[float],
+    origin: Vector,
+    direction: Vector,
     grid: GridMap,
     *,
     plane_z: float = 0.0,
@@ -76,7 +79,7 @@ def ray_to_cell(
 
 
 def ray_floor_point(
-    origin: Sequence[float], direction: Sequence[float], *, plane_z: float = 0.0
+    origin: Vector, direction: Vector, *, plane_z: float = 0.0
 ) -> tuple[float, float] | None:
     """Where the ray meets ``z = plane_z`` as ``(x, y)`` metres, or None if it never does."""
     o = _vector(origin, "ray origin")
@@ -89,7 +92,7 @@ def ray_floor_point(
     return (float(o[0] + t * d[0]), float(o[1] + t * d[1]))
 
 
-def quaternion_matrix(wxyz: Sequence[float]) -> FloatArray:
+def quaternion_matrix(wxyz: Vector) -> FloatArray:
     """The 3×3 rotation matrix of a quaternion ``(w, x, y, z)`` (normalised first).
 
     Raises
@@ -115,8 +118,8 @@ def quaternion_matrix(wxyz: Sequence[float]) -> FloatArray:
 
 def project_points(
     points: npt.ArrayLike,
-    position: Sequence[float],
-    wxyz: Sequence[float],
+    position: Vector,
+    wxyz: Vector,
     fov: float,
     aspect: float,
 ) -> tuple[FloatArray, npt.NDArray[np.bool_]]:
@@ -163,12 +166,12 @@ def project_points(
 
 
 def rect_to_cells(
-    screen_min: Sequence[float],
-    screen_max: Sequence[float],
+    screen_min: Vector,
+    screen_max: Vector,
     grid: GridMap,
     *,
-    position: Sequence[float],
-    wxyz: Sequence[float],
+    position: Vector,
+    wxyz: Vector,
     fov: float,
     aspect: float,
     plane_z: float = 0.0,
@@ -230,14 +233,14 @@ def rect_to_cells(
     return [(int(xs.ravel()[i]), int(ys.ravel()[i])) for i in chosen]
 
 
-def _vector(value: Sequence[float], role: str) -> FloatArray:
+def _vector(value: Vector, role: str) -> FloatArray:
     array = np.asarray(value, dtype=np.float64).reshape(-1)
     if array.shape != (3,) or not np.isfinite(array).all():
         raise ValueError(f"The {role} must be 3 finite numbers (x, y, z); got {value!r}.")
     return array
 
 
-def _screen(value: Sequence[float], role: str) -> FloatArray:
+def _screen(value: Vector, role: str) -> FloatArray:
     array = np.asarray(value, dtype=np.float64).reshape(-1)
     if array.shape != (2,) or not np.isfinite(array).all():
         raise ValueError(f"{role} must be 2 finite numbers (u, v) in 0..1; got {value!r}.")

@@ -53,6 +53,7 @@ def test_measures_json_with_compare_has_the_relative_change(session: Session) ->
     _, data = exports.export(session, "measures_json")
     document = json.loads(data)
     ours = session.result.metrics.as_dict()
+    assert session.compare_result is not None
     theirs = session.compare_result.metrics.as_dict()
     assert document["run"]["expanded"] == ours["expanded"]
     assert document["baseline"]["algorithm"] == "astar"
@@ -126,5 +127,6 @@ def test_glb_of_an_unreachable_goal_has_no_paths() -> None:
     session = Session(grid=GridMap(occupancy), start=(0, 0), goal=(4, 4))
     assert not session.result.success
     scene = trimesh.load(io.BytesIO(exports.scene_glb(session)[1]), file_type="glb")
+    assert isinstance(scene, trimesh.Scene)
     assert "raw_path" not in scene.geometry and "path" not in scene.geometry
     assert len(scene.geometry["obstacles"].faces) == 12 * 5

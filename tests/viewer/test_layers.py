@@ -44,6 +44,7 @@ def test_obstacle_and_inflated_centres_lie_in_their_cells(session: Session) -> N
     inflated = layers.inflated_centers(grid)
     assert len(obstacles) == int(grid.occupancy.sum()) == 6
     assert len(inflated) == 6
+    assert grid.inflated is not None
     for points, mask in ((obstacles, grid.occupancy), (inflated, grid.inflated)):
         for x, y, _ in points:
             assert mask[int(y // grid.resolution), int(x // grid.resolution)]

@@ -173,8 +173,10 @@ def test_rectangle_over_the_whole_screen_holds_exactly_the_visible_centres() -> 
 
 def test_a_camera_behind_the_points_selects_nothing() -> None:
     wxyz = look_at_wxyz(np.array([7.5, 5.0, 10.0]), np.array([7.5, 5.0, 20.0]))  # looks up
-    kwargs = {"position": (7.5, 5.0, 10.0), "wxyz": wxyz, "fov": 1.0, "aspect": 1.0}
-    assert rect_to_cells((0, 0), (1, 1), GRID, **kwargs) == []
+    cells = rect_to_cells(
+        (0, 0), (1, 1), GRID, position=(7.5, 5.0, 10.0), wxyz=wxyz, fov=1.0, aspect=1.0
+    )
+    assert cells == []
 
 
 @pytest.mark.parametrize(

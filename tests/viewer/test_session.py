@@ -133,6 +133,7 @@ def test_default_session_opens_paper_exp1_with_a_finished_ia_star_plan() -> None
     fresh = planner.plan(session.grid, session.start, session.goal, "ia-star")
     assert fresh.raw_path == session.result.raw_path
     assert session.obstacle_rate == pytest.approx(fresh.obstacle_rate)
+    assert fresh.obstacle_rate is not None
     assert session.weight == pytest.approx(1 - np.log(fresh.obstacle_rate))
 
 
