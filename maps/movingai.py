@@ -114,6 +114,8 @@ def parse(
         character, too few rows or rows after the last one.
     """
     lines = data.replace(b"\r\n", b"\n").replace(b"\r", b"\n").split(b"\n")
+    if lines and lines[-1] == b"":
+        lines.pop()  # the final newline ends the last line; it does not start a new one
     width, height = _header_lines(path, lines)
     check_cell_count(path, width, height, max_cells, line=2)
     body = lines[4:]

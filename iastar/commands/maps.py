@@ -147,8 +147,8 @@ def _show(args: argparse.Namespace) -> int:
         print(f"  inflated: {int(grid.inflated.sum())} cells (shown as +)")
     if loaded.origin != (0.0, 0.0):
         print(f"  origin: {loaded.origin} m")
-    for pair in loaded.pairs:
-        print(f"  pair {pair.name}: start {pair.start} goal {pair.goal}")
+    for each in loaded.pairs:
+        print(f"  pair {each.name}: start {each.start} goal {each.goal}")
     if loaded.description:
         print(f"  {loaded.description}")
     wide = grid.width > GRID_COLUMNS
