@@ -19,6 +19,15 @@ The colony's answer is the shortest tour any ant has walked. All randomness
 comes from one ``numpy.random.default_rng(seed)``: the same seed, map and
 options give the same tours, events and result.
 
+The defaults (20 ants, α = 1, β = 7, ρ = 0.3, Q = 1) are those of the
+widely copied MATLAB grid ACO (which used 50 ants and 100 iterations); a small
+sweep on random 30×30 and 50×50 maps found no better setting. Limitation, as
+for any Ant System with ``η = 1/d``: far from G neighbouring cells have
+almost the same ``η``, so on large open maps (≳ 70×70) the first ants are
+close to self-avoiding random walks that trap themselves, arrivals are rare
+and the tours long. It is a baseline for the paper's map sizes, not a planner
+for large maps.
+
 References
 ----------
 M. Dorigo, V. Maniezzo, A. Colorni, "Ant System: Optimization by a Colony of
@@ -29,6 +38,7 @@ Processes 2024, 12(5), 855, §4.1, Table 1 (200 iterations). DOI: 10.3390/pr1205
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -41,13 +51,16 @@ from planner.moves import MOVES, SQRT2
 from planner.params import ParamInfo, resolve_options
 from planner.theta_star import check_max_expansions, check_query
 
-__all__ = ["ALGORITHM", "MAX_CELLS", "PARAMS", "aco_events", "default_max_steps"]
+__all__ = ["ALGORITHM", "MAX_CELLS", "MAX_TABU", "PARAMS", "aco_events", "default_max_steps"]
 
 ALGORITHM = "aco"
 """The registered name."""
 
 MAX_CELLS = 250_000
 """Largest map (width × height) the colony takes: each ant's tabu list is one byte per cell."""
+
+MAX_TABU = 25_000_000
+"""Largest ants × cells: the tabu lists of one iteration take that many bytes."""
 
 TAU0 = 1.0
 """Initial pheromone on every edge."""
@@ -163,6 +176,91 @@ def default_max_steps(width: int, height: int, reachable: int, fewest_moves: int
     return max(1, min(reachable, max(4 * fewest_moves, 2 * (width + height))))
 
 
+@dataclass(frozen=True, slots=True)
+class _Tours:
+    """One iteration's moves, one entry per move, in the order they were made."""
+
+    ant: npt.NDArray[np.int64]
+    """Which ant moved."""
+    origin: npt.NDArray[np.int64]
+    """Flat cell it left."""
+    move: npt.NDArray[np.int64]
+    """Move index 0..7 (``MOVES``)."""
+    target: npt.NDArray[np.int64]
+    """Flat cell it entered."""
+    arrived: npt.NDArray[np.bool_]
+    """Per ant: whether it reached G."""
+    stood_on: npt.NDArray[np.bool_]
+    """Per cell: whether some ant stood on it (S included)."""
+
+
+def _walk_ants(
+    table: npt.NDArray[np.int64],
+    tau: npt.NDArray[np.float64],
+    eta_beta: npt.NDArray[np.float64],
+    alpha: float,
+    start: int,
+    goal: int,
+    n_ants: int,
+    max_steps: int,
+    rng: np.random.Generator,
+) -> _Tours:
+    """Walk every ant of one iteration from ``start``, all in lockstep.
+
+    Each step, every walking ant weighs its moves by ``τ^α · η^β`` (0 for a
+    move off the map, into an obstacle, across a forbidden corner or back
+    into its own tour), dies if all weights are 0, else draws one move by
+    roulette wheel from one uniform number (ants in index order). An ant stops
+    when it reaches ``goal`` or has made ``max_steps`` moves (then it dies).
+    """
+    cells = table.shape[0]
+    visited = np.zeros((n_ants, cells), dtype=bool)  # the tabu lists
+    visited[:, start] = True
+    pos = np.full(n_ants, start, dtype=np.int64)
+    walking = np.ones(n_ants, dtype=bool)
+    arrived = np.zeros(n_ants, dtype=bool)
+    record: list[tuple[npt.NDArray[np.int64], ...]] = []
+    for _ in range(max_steps):
+        idx = np.flatnonzero(walking)
+        if idx.size == 0:
+            break
+        here = pos[idx]
+        targets = table[here]  # (n, 8), -1 where the move is illegal
+        legal = targets >= 0
+        safe = np.where(legal, targets, 0)
+        legal &= ~visited[idx[:, None], safe]
+        trail = tau[here] if alpha == 1.0 else tau[here] ** alpha
+        weights = np.where(legal, trail * eta_beta[safe], 0.0)
+        cumulative = np.cumsum(weights, axis=1)
+        total = cumulative[:, -1]
+        stuck = total <= 0.0
+        if stuck.any():  # a dead end: every neighbour is blocked or already visited
+            walking[idx[stuck]] = False
+            keep = ~stuck
+            idx, here, safe = idx[keep], here[keep], safe[keep]
+            cumulative, total = cumulative[keep], total[keep]
+            if idx.size == 0:
+                break
+        # Roulette wheel; the clamp keeps r below the total even if u·total rounds up to it.
+        r = np.minimum(rng.random(idx.size) * total, np.nextafter(total, 0.0))
+        choice = np.argmax(cumulative > r[:, None], axis=1)
+        nxt = safe[np.arange(idx.size), choice]
+        pos[idx] = nxt
+        visited[idx, nxt] = True
+        record.append((idx, here, choice, nxt))
+        done = nxt == goal
+        if done.any():
+            arrived[idx[done]] = True
+            walking[idx[done]] = False
+
+    # Ants still walking here used up max_steps: they die too.
+    def column(i: int) -> npt.NDArray[np.int64]:
+        return np.concatenate([step[i] for step in record]) if record else np.zeros(0, np.int64)
+
+    stood_on = np.asarray(visited.any(axis=0), dtype=bool)
+    return _Tours(column(0), column(1), column(2), column(3), arrived, stood_on)
+
+
 def aco_events(
     grid: GridMap,
     start: Cell,
@@ -225,8 +323,9 @@ def aco_events(
     StartOutOfBounds, GoalOutOfBounds, StartBlocked, GoalBlocked, InvalidCell
         ``start`` or ``goal`` is malformed, off the map or blocked.
     InvalidParameter
-        An option is out of its declared range (see :data:`PARAMS`), or the
-        map has more than :data:`MAX_CELLS` cells.
+        An option is out of its declared range (see :data:`PARAMS`), the map
+        has more than :data:`MAX_CELLS` cells, or ``ants × cells`` exceeds
+        :data:`MAX_TABU`.
 
     Notes
     -----
@@ -274,6 +373,12 @@ def aco_events(
             f"aco refuses a {grid.width}×{grid.height} map ({cells} cells): at most "
             f"{MAX_CELLS} cells. Crop or downsample the map, or use another algorithm."
         )
+    if options["ants"] * cells > MAX_TABU:
+        raise InvalidParameter(
+            f"aco with ants={options['ants']} on {cells} cells needs "
+            f"{options['ants'] * cells} tabu entries: at most {MAX_TABU}. "
+            f"Pass ants ≤ {MAX_TABU // cells} for this map."
+        )
     return _colony(grid, start, goal, options, limit, should_stop)
 
 
@@ -319,7 +424,6 @@ def _colony(
     total_moves = 0
     best_length = np.inf
     best_path: tuple[Cell, ...] = ()
-    every = np.arange(n_ants)
     status = SearchStatus.NO_PATH
 
     for iteration in range(options["iterations"]):
@@ -330,72 +434,31 @@ def _colony(
             status = SearchStatus.STOPPED
             break
 
-        visited = np.zeros((n_ants, width * height), dtype=bool)
-        visited[:, s] = True
-        pos = np.full(n_ants, s, dtype=np.int64)
-        walking = np.ones(n_ants, dtype=bool)
-        arrived = np.zeros(n_ants, dtype=bool)
-        tour_cells = np.full((n_ants, max_steps + 1), -1, dtype=np.int64)
-        tour_cells[:, 0] = s
-        tour_moves = np.full((n_ants, max_steps), -1, dtype=np.int64)
-        steps = np.zeros(n_ants, dtype=np.int64)
-        for step in range(max_steps):
-            idx = every[walking]
-            if idx.size == 0:
-                break
-            here = pos[idx]
-            targets = table[here]  # (n, 8)
-            legal = targets >= 0
-            safe = np.where(legal, targets, 0)
-            legal &= ~visited[idx[:, None], safe]  # the tabu list
-            trail = tau[here] if alpha == 1.0 else tau[here] ** alpha
-            weights = np.where(legal, trail * eta_beta[safe], 0.0)
-            cumulative = np.cumsum(weights, axis=1)
-            total = cumulative[:, -1]
-            stuck = total <= 0.0
-            if stuck.any():  # dead end: every neighbour is blocked or already visited
-                walking[idx[stuck]] = False
-                keep = ~stuck
-                idx, safe, cumulative, total = idx[keep], safe[keep], cumulative[keep], total[keep]
-                if idx.size == 0:
-                    break
-            # One uniform draw per walking ant, in ant order: roulette-wheel selection.
-            # The clamp keeps r below the total even if u·total rounds up to it.
-            r = np.minimum(rng.random(idx.size) * total, np.nextafter(total, 0.0))
-            choice = np.argmax(cumulative > r[:, None], axis=1)
-            nxt = safe[np.arange(idx.size), choice]
-            pos[idx] = nxt
-            visited[idx, nxt] = True
-            tour_cells[idx, step + 1] = nxt
-            tour_moves[idx, step] = choice
-            steps[idx] += 1
-            done = nxt == g
-            if done.any():
-                arrived[idx[done]] = True
-                walking[idx[done]] = False
-        # Ants still walking used up max_steps: they die too.
-
-        total_moves += int(steps.sum())
-        ever |= visited.any(axis=0)
-        winners = every[arrived]
-        lengths = np.full(n_ants, np.inf)
-        for ant in winners:
-            moves = tour_moves[ant, : steps[ant]]
-            n_diag = int(diagonal[moves].sum())
-            lengths[ant] = res * ((int(steps[ant]) - n_diag) + SQRT2 * n_diag)
+        tours = _walk_ants(table, tau, eta_beta, alpha, s, g, n_ants, max_steps, rng)
+        total_moves += tours.ant.size
+        ever |= tours.stood_on
+        winners = np.flatnonzero(tours.arrived)
+        # L = res · (cardinal moves + SQRT2 · diagonal moves), per ant.
+        n_moves = np.bincount(tours.ant, minlength=n_ants)
+        n_diag = np.bincount(tours.ant, weights=diagonal[tours.move], minlength=n_ants)
+        lengths = np.where(tours.arrived, res * ((n_moves - n_diag) + SQRT2 * n_diag), np.inf)
 
         # Ant System update: evaporate everywhere, then deposit Q / L on each arrived tour.
         tau *= 1.0 - rho
-        for ant in winners:
-            moves = tour_moves[ant, : steps[ant]]
-            np.add.at(tau, (tour_cells[ant, : steps[ant]], moves), q / lengths[ant])
+        on_tour = tours.arrived[tours.ant]
+        np.add.at(
+            tau,
+            (tours.origin[on_tour], tours.move[on_tour]),
+            q / lengths[tours.ant[on_tour]],
+        )
         np.maximum(tau, TAU_MIN, out=tau)
 
         iteration_best = float(lengths.min()) if winners.size else np.inf
         if iteration_best < best_length:
             ant = int(np.argmin(lengths))  # the first ant among equals
             best_length = iteration_best
-            flat = tour_cells[ant, : steps[ant] + 1]
+            # Steps were recorded in order, so this ant's entries are its tour.
+            flat = np.concatenate(([s], tours.target[tours.ant == ant]))
             best_path = tuple((int(i % width), int(i // width)) for i in flat)
         yield AntIteration(
             iteration, int(winners.size), iteration_best, float(best_length), best_path

@@ -21,6 +21,7 @@ and path 2).
 from __future__ import annotations
 
 import heapq
+import numbers
 from collections.abc import Callable, Iterator
 from typing import Any
 
@@ -99,7 +100,7 @@ def check_max_expansions(max_expansions: object) -> int | None:
     """``max_expansions`` as an int ≥ 0 or None, or raise ``InvalidParameter``."""
     if max_expansions is None:
         return None
-    if isinstance(max_expansions, bool) or not isinstance(max_expansions, int):
+    if isinstance(max_expansions, bool) or not isinstance(max_expansions, numbers.Integral):
         raise InvalidParameter(
             f"max_expansions must be a whole number ≥ 0 or None; got {max_expansions!r}."
         )
@@ -107,7 +108,7 @@ def check_max_expansions(max_expansions: object) -> int | None:
         raise InvalidParameter(
             f"max_expansions={max_expansions} must be ≥ 0; pass 0 or more, or None for no limit."
         )
-    return max_expansions
+    return int(max_expansions)
 
 
 def theta_star_events(

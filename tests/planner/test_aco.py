@@ -13,7 +13,7 @@ import scipy.sparse.csgraph
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planner.aco import MAX_CELLS, PARAMS, aco_events, default_max_steps
+from planner.aco import MAX_CELLS, MAX_TABU, PARAMS, aco_events, default_max_steps
 from planner.errors import InvalidParameter, StartBlocked, UnknownOption
 from planner.events import AntIteration, Event, SearchFinished, SearchStarted, SearchStatus
 from planner.grid import Cell, GridMap
@@ -257,6 +257,11 @@ def test_other_bad_input() -> None:
     big = GridMap(np.zeros((501, 500), dtype=bool))
     with pytest.raises(InvalidParameter, match=f"250500 cells.*at most {MAX_CELLS}"):
         aco_events(big, (0, 0), (1, 1))
+    wide = GridMap(np.zeros((500, 500), dtype=bool))
+    with pytest.raises(
+        InvalidParameter, match=f"ants=101 on 250000 cells.*ants ≤ {MAX_TABU // 250000}"
+    ):
+        aco_events(wide, (0, 0), (1, 1), ants=101)
     with pytest.raises(TypeError):
         aco_events(grid, (0, 0), (0, 1), evaporation=0.3)  # type: ignore[call-arg]
     assert issubclass(UnknownOption, ValueError)
@@ -281,3 +286,15 @@ def test_default_max_steps() -> None:
     assert default_max_steps(30, 30, reachable=1000, fewest_moves=40) == 160
     assert default_max_steps(30, 30, reachable=1000, fewest_moves=5) == 120
     assert default_max_steps(30, 30, reachable=50, fewest_moves=40) == 50
+
+
+def test_registered_under_its_binding_name() -> None:
+    # Not ``import planner``: run alone, pytest puts tests/ on sys.path and the
+    # folder tests/planner shadows the package (see the report to the lead).
+    from planner.plan import plan
+
+    grid = random_grid(9, 10, 10, 0.2)
+    direct = finish(list(aco_events(grid, (0, 0), (9, 9), seed=5, iterations=10)))
+    result = plan(grid, (0, 0), (9, 9), algorithm="aco", seed=5, iterations=10)
+    assert result.raw_path == direct.raw_path and result.status is direct.status
+    assert result.metrics.expanded == direct.expanded

@@ -350,3 +350,16 @@ def test_never_longer_than_movingai_optimal_lengths(movingai_dir: Path) -> None:
 def test_never_longer_than_movingai_optimal_lengths_long(movingai_dir: Path, name: str) -> None:
     grid, scenarios = movingai_scenarios(movingai_dir, name, every=25, max_bucket=10_000)
     check_against_movingai(grid, scenarios)
+
+
+def test_registered_under_its_binding_name() -> None:
+    # Not ``import planner``: run alone, pytest puts tests/ on sys.path and the
+    # folder tests/planner shadows the package (see the report to the lead).
+    from planner.plan import plan
+
+    grid = GridMap(np.random.default_rng(3).random((12, 12)) < 0.25)
+    grid = grid.with_cells([(0, 0), (11, 11)], blocked=False)
+    direct = finish(list(theta_star_events(grid, (0, 0), (11, 11))))
+    result = plan(grid, (0, 0), (11, 11), algorithm="theta-star", engine="reference")
+    assert result.raw_path == direct.raw_path and result.status is direct.status
+    assert result.metrics.expanded == direct.expanded
