@@ -158,7 +158,7 @@ def tabulate(
                     )
                 ]
             rows.append((variant.label, "vs A*", f"{found}/{len(runs)}", *against_a, *ratio))
-            if previous:
+            if previous and previous != "A*":  # against A* is the row above already
                 rows.append(("", f"vs {previous}", "", *against_prev, *([None] * len(ratio))))
         columns = ["variant", "against", "found", *(MEASURE_TITLES[m] for m in MEASURES)]
         if family == "movingai":

@@ -197,10 +197,16 @@ def _differences(
         theirs = paper.relative_change(float(theirs_values[0]), float(theirs_values[1]))
         if theirs is None:
             continue
-        if (ours < 0) != (theirs < 0) and abs(ours) > 0.5:
+        title = paper.MEASURE_TITLES[measure]
+        if (ours < 0) != (theirs < 0) and max(abs(ours), abs(theirs)) > 0.5:
             notes.append(
-                f"{paper.MEASURE_TITLES[measure]}: the paper has IA* {format_change(theirs)} "
-                f"against A*, ours is {format_change(ours)}: the opposite direction."
+                f"{title}: the paper has IA* {format_change(theirs)} against A*, ours is "
+                f"{format_change(ours)}: the opposite direction."
+            )
+        elif abs(ours - theirs) > 10:
+            notes.append(
+                f"{title}: the paper has IA* {format_change(theirs)} against A*, ours is "
+                f"{format_change(ours)}: same direction, {abs(ours - theirs):.0f} points apart."
             )
     return notes
 

@@ -212,7 +212,7 @@ def _section_markdown(out: Path, section: Section) -> list[str]:
         else:
             lines += [f"Table `{table.name}.csv` ({len(table.rows)} rows): {table.title}.", ""]
     if section.output.notes:
-        lines += ["Where ours differ from the paper, and why:", ""]
+        lines += ["Findings, and where ours differ from the paper:", ""]
         lines += [f"- {note}" for note in section.output.notes]
         lines.append("")
     for chart in section.charts:
