@@ -93,14 +93,29 @@ def queries(draw: st.DrawFn) -> tuple[GridMap, Cell, Cell, bool]:
 
 
 @settings(max_examples=25)
-@given(queries(), st.integers(0, 1000))
+@given(
+    queries(),
+    st.integers(0, 1000),
+    st.sampled_from([0.0, 1.0, 2.5]),
+    st.sampled_from([0.0, 3.0, 7.0]),
+    st.sampled_from([0.0, 0.3, 1.0]),
+)
 def test_tours_are_legal_and_never_shorter_than_optimal(
-    query: tuple[GridMap, Cell, Cell, bool], seed: int
+    query: tuple[GridMap, Cell, Cell, bool], seed: int, alpha: float, beta: float, rho: float
 ) -> None:
     grid, start, goal, corner_cutting = query
     events = list(
         aco_events(
-            grid, start, goal, seed=seed, iterations=6, ants=6, corner_cutting=corner_cutting
+            grid,
+            start,
+            goal,
+            seed=seed,
+            iterations=6,
+            ants=6,
+            alpha=alpha,
+            beta=beta,
+            rho=rho,
+            corner_cutting=corner_cutting,
         )
     )
     assert events[0] == SearchStarted("aco", start, goal, None, None)

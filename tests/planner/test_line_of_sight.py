@@ -82,6 +82,22 @@ def test_supercover_is_exactly_the_touched_cells(ax: int, ay: int, bx: int, by: 
     assert set(cells) == {c for c in box if _segment_touches_square(a, b, c)}
 
 
+@given(grid_and_cells(), st.sampled_from([(-1, 1), (0, 1), (1, 1), (1, 0)]))
+def test_neighbours_see_each_other_iff_the_step_cuts_no_corner(
+    case: tuple[npt.NDArray[np.bool_], Cell, Cell], offset: tuple[int, int]
+) -> None:
+    blocked, a, _ = case
+    height, width = blocked.shape
+    b = (a[0] + offset[0], a[1] + offset[1])
+    if not (0 <= b[0] < width and 0 <= b[1] < height):
+        return
+    cells = [a, b]
+    if offset[0] and offset[1]:
+        cells += [(a[0] + offset[0], a[1]), (a[0], a[1] + offset[1])]  # the two side cells
+    expected = not any(blocked[y, x] for x, y in cells)
+    assert line_of_sight(blocked, a, b) is expected
+
+
 def test_every_touched_cell_blocks_alone() -> None:
     # Each cell of the supercover, blocked alone, must break the line: the corner cases included.
     for b in [(3, 3), (5, 1), (3, 1), (4, 2), (0, 5), (6, 0)]:
