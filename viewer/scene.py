@@ -57,6 +57,9 @@ if TYPE_CHECKING:
 BATCHED_OBSTACLE_LIMIT = 150_000
 """Above this many obstacle cells, obstacles are flat tops in a point cloud, not boxes."""
 
+LINE_LIFT = 0.5
+"""Paths and segments are drawn this many cells above the layer heights of ``viewer.layers``."""
+
 MARKER_RADIUS = 0.35
 """Start/goal sphere radius, in cells."""
 
@@ -143,16 +146,18 @@ class SceneView:
         grid = self._session.grid
         res = grid.resolution
         width, height = grid.width * res, grid.height * res
-        look_at = np.array([width / 2, height / 2, 0.0])
         span = max(width, height)
-        position = look_at + np.array([0.0, -0.35 * span, 1.1 * span])
+        # The GUI panel covers the right of the page: aim right of centre so the map sits left.
+        look_at = np.array([width / 2 + 0.2 * span, height / 2, 0.0])
+        position = look_at + np.array([0.0, -0.25 * span, 1.0 * span])
+        # Order matters: viser moves look_at along with a new position, so position goes first.
         if client is None:
-            self._server.initial_camera.look_at = look_at
             self._server.initial_camera.position = position
+            self._server.initial_camera.look_at = look_at
             self._server.initial_camera.up = (0.0, 0.0, 1.0)
         else:
-            client.camera.look_at = look_at
             client.camera.position = position
+            client.camera.look_at = look_at
             client.camera.up_direction = (0.0, 0.0, 1.0)
 
     # -- map ---------------------------------------------------------------------------------------
@@ -355,9 +360,9 @@ class SceneView:
             self._remove("/search/current")
         self._draw_smoothing(grid, frame)
         raw = frame.raw_path or frame.ant_best_path
-        self._lines("/paths/raw", layers.raw_path_dashes(grid, raw), "raw_path", 0.08 * res)
+        self._lines("/paths/raw", layers.raw_path_dashes(grid, raw), "raw_path", 3.0)
         final = layers.polyline(frame.path, layers.Z.path * res)
-        self._lines("/paths/smoothed", layers.segments(final), "path", 0.12 * res)
+        self._lines("/paths/smoothed", layers.segments(final), "path", 4.0)
         if self.show_band:
             vertices, faces = layers.band_mesh(session, frame)
         else:
@@ -383,17 +388,17 @@ class SceneView:
             outline = layers.segments(layers.robot_footprint(grid, center))
         else:
             outline = np.zeros((0, 2, 3), np.float32)
-        self._lines("/paths/footprint", outline, "footprint", 0.05 * res)
+        self._lines("/paths/footprint", outline, "footprint", 2.0)
 
     def _draw_smoothing(self, grid: GridMap, frame: Any) -> None:
         res = float(grid.resolution)
-        layer = layers.smoothing_layer(grid, frame)
+        layer = layers.smoothing_layer(grid, frame) if frame.phase == "smoothing" else None
         if layer is None:
             for name in ("/search/segment", "/search/obstacle", "/search/kept"):
                 self._remove(name)
             return
-        self._lines_rgb("/search/segment", layer.segment, layer.color, 0.12 * res)
-        self._lines("/search/kept", layers.segments(layer.kept), "path", 0.06 * res)
+        self._lines_rgb("/search/segment", layer.segment, layer.color, 4.0)
+        self._lines("/search/kept", layers.segments(layer.kept), "path", 2.5)
         if layer.obstacle is not None:
             x, y, _ = layer.obstacle
             block = layers.OBSTACLE_HEIGHT * res
@@ -438,12 +443,12 @@ class SceneView:
         else:
             self._remove("/search/compare")
         dashes = layers.raw_path_dashes(grid, result.raw_path, layers.Z.raw_path * res * 0.9)
-        self._lines("/paths/compare", dashes, "compare_raw_path", 0.07 * res)
+        self._lines("/paths/compare", dashes, "compare_raw_path", 3.0)
 
     def _draw_inspect(self) -> None:
         grid = self._session.grid
         chain = layers.chain_polyline(grid, self._session.inspected)
-        self._lines("/search/chain", layers.segments(chain), "chain", 0.1 * grid.resolution)
+        self._lines("/search/chain", layers.segments(chain), "chain", 3.5)
 
     # -- pointer input -----------------------------------------------------------------------------
 
@@ -561,7 +566,10 @@ class SceneView:
     def _lines_rgb(
         self, name: str, segments: npt.NDArray[Any], rgb: tuple[int, int, int], thickness: float
     ) -> None:
-        """Draw ``segments`` (N, 2, 3) under ``name``: re-assign an existing node, or add one."""
+        """Draw ``segments`` (N, 2, 3) under ``name``: re-assign an existing node, or add one.
+
+        ``thickness`` is in screen pixels, so paths stay visible on a 1000×1000 map.
+        """
         if len(segments) == 0:
             self._remove(name)
             return
@@ -574,7 +582,16 @@ class SceneView:
             return
         self._put(
             name,
-            self._scene.add_line_segments(name, points=points, colors=colors, thickness=thickness),
+            self._scene.add_line_segments(
+                name,
+                points=points,
+                colors=colors,
+                thickness=thickness,
+                thickness_units="screen",
+                # Point sprites face the camera and stand up to half a cell off the floor in an
+                # oblique view; lifting the lines keeps them from being cut into dashes.
+                position=(0.0, 0.0, LINE_LIFT * self._resolution),
+            ),
         )
 
 

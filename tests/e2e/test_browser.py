@@ -1,0 +1,167 @@
+"""One end-to-end test in a real browser: Debian's chromium driven by Playwright (issue 4).
+
+The page is loaded from a real viewer; the test clicks "Step" and a cell, and
+checks that the server saw both (server-side ``threading.Event`` waits, not
+screenshots) and that the client's scene tree (``window.__viserSceneTree``)
+holds the map, path and marker nodes.
+
+It runs when chromium and Playwright are present. With ``CI=true`` or
+``IASTAR_REQUIRE_BROWSER=1`` it must run: a missing browser is then a failure,
+not a skip. Playwright is never asked to download a browser.
+"""
+
+from __future__ import annotations
+
+import os
+import shutil
+import threading
+import time
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+from planner.grid import GridMap
+from viewer.app import ViewerApp
+from viewer.session import Change, Session
+
+pytestmark = pytest.mark.e2e
+
+CHROMIUM = os.environ.get("IASTAR_CHROMIUM", "/usr/bin/chromium")
+CHROMIUM_ARGS = [
+    "--no-sandbox",
+    "--use-angle=swiftshader",  # WebGL 2 without a GPU (VISER_NOTES.md C3)
+    "--enable-unsafe-swiftshader",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+    "--no-first-run",
+]
+"""Launch flags. ``--disable-gpu`` is left out on purpose: it turns WebGL off here."""
+
+SCENE_TREE_NAMES = """() => {
+    const tree = window.__viserSceneTree;
+    if (!tree) return [];
+    const state = typeof tree.getState === "function" ? tree.getState() : tree;
+    return Object.keys(state);
+}"""
+"""The node names of the client's scene tree (a zustand store in viser 1.1.1's client)."""
+
+INSTALL_HINT = (
+    "install Debian's chromium (`apt-get install -y chromium`) and the Python package "
+    "playwright (`pip install -e '.[test]'`); never `playwright install`"
+)
+
+
+def _required() -> bool:
+    return os.environ.get("CI", "").lower() == "true" or os.environ.get(
+        "IASTAR_REQUIRE_BROWSER", ""
+    ) not in ("", "0")
+
+
+def _browser_missing() -> str | None:
+    try:
+        import playwright.sync_api  # noqa: F401
+    except ImportError:
+        return "the playwright package is not installed"
+    if not (Path(CHROMIUM).exists() or shutil.which(CHROMIUM)):
+        return f"no chromium at {CHROMIUM}"
+    return None
+
+
+@pytest.fixture(scope="module")
+def browser() -> Iterator[Any]:
+    missing = _browser_missing()
+    if missing is not None:
+        if _required():
+            pytest.fail(f"the browser test must run here but {missing}: {INSTALL_HINT}")
+        pytest.skip(f"{missing}: {INSTALL_HINT}")
+    from playwright.sync_api import sync_playwright
+
+    with sync_playwright() as playwright:
+        instance = playwright.chromium.launch(
+            executable_path=CHROMIUM, args=CHROMIUM_ARGS, headless=True
+        )
+        try:
+            yield instance
+        finally:
+            instance.close()
+
+
+def _map() -> Session:
+    occupancy = np.zeros((12, 20), dtype=bool)
+    occupancy[0:9, 9] = True
+    return Session(grid=GridMap(occupancy), start=(1, 1), goal=(18, 10))
+
+
+def test_page_loads_step_and_click_reach_the_server(browser: Any) -> None:
+    session = _map()
+    app = ViewerApp(port=0, session=session)
+    connected = threading.Event()
+    stepped = threading.Event()
+    inspected = threading.Event()
+    app.server.on_client_connect(lambda client: connected.set())
+
+    def on_change(change: Change) -> None:
+        if change.cursor and session.cursor == 1:
+            stepped.set()
+        if change.inspect and session.inspected is not None:
+            inspected.set()
+
+    session.subscribe(on_change)
+    page = browser.new_page(viewport={"width": 640, "height": 400})
+    try:
+        session.reset()
+        started = time.monotonic()
+        page.goto(app.url)
+        assert connected.wait(60), "the page never connected to the viewer"
+
+        # "Step": dispatch_event skips Playwright's actionability waits (slow rAF in SwiftShader).
+        page.get_by_role("button", name="Step", exact=True).dispatch_event("click")
+        print(f"connected after {time.monotonic() - started:.1f} s")
+        assert stepped.wait(30), "the server never saw the Step click"
+        assert session.cursor == 1
+
+        # A click on the canvas centre: the camera looks at a point of the map, so it hits a cell.
+        canvas = page.locator("canvas").first
+        box = canvas.bounding_box()
+        assert box is not None
+        for fx, fy in ((0.3, 0.5), (0.25, 0.45), (0.35, 0.55), (0.3, 0.4)):
+            page.mouse.click(box["x"] + box["width"] * fx, box["y"] + box["height"] * fy)
+            if inspected.wait(8):
+                break
+        print(f"cell click seen after {time.monotonic() - started:.1f} s")
+        assert inspected.is_set(), "the server never saw a click on a cell"
+        info = session.inspected
+        assert info is not None and session.grid.in_bounds(info.cell)
+
+        page.get_by_role("button", name="Run to end", exact=True).dispatch_event("click")
+        deadline = time.monotonic() + 30
+        while session.cursor != session.timeline_length and time.monotonic() < deadline:
+            time.sleep(0.05)
+        assert app.wait_rendered(30) and session.cursor == session.timeline_length
+
+        # The client's own scene tree holds the map, the plan's paths and the markers.
+        wanted = [
+            "/map/cells",
+            "/map/obstacles",
+            "/paths/raw",
+            "/paths/smoothed",
+            "/markers/start",
+            "/markers/goal",
+        ]
+        names: list[str] = []
+        deadline = time.monotonic() + 30
+        while time.monotonic() < deadline:
+            names = page.evaluate(SCENE_TREE_NAMES)
+            if all(name in names for name in wanted):
+                break
+            time.sleep(0.2)
+        missing = [name for name in wanted if name not in names]
+        assert not missing, f"client scene tree lacks {missing}; it has {sorted(names)}"
+        print(f"browser round trip: {time.monotonic() - started:.1f} s")
+    finally:
+        page.close()
+        app.stop()
