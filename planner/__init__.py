@@ -3,6 +3,30 @@
 The search is a generator of events (``search``); ``plan`` returns the finished
 result. This package imports numpy (and numba for its kernel) and nothing of
 viser or file formats.
+
+Where each part of the paper lives:
+
+- the map and its coordinates (§2.1): :mod:`planner.grid`;
+- the moves and the child-node rules (§3.3, Fig. 7): :mod:`planner.moves`;
+- the heuristics (Eq. 3–5, 8): :mod:`planner.heuristics`;
+- the obstacle rate and the weight (Eq. 6, 9): :mod:`planner.obstacle_rate`;
+- the best-first loop (§2.2, §3.5 steps 2–9): :mod:`planner.search`;
+- the smoothing (§3.4, Eq. 10–13): :mod:`planner.smoothing`;
+- IA* put together (§3.5 steps 1–11): :mod:`planner.improved_astar`;
+- the measures (Tables 1–6): :mod:`planner.measures`;
+- the registry, ``search`` and ``plan``: :mod:`planner.algorithms`, :mod:`planner.plan`.
+
+Examples
+--------
+>>> import planner
+>>> grid = planner.GridMap([[False] * 6] * 6)
+>>> result = planner.plan(grid, (0, 0), (5, 3), "ia-star", engine="reference")
+>>> result.success, result.path.tolist()
+(True, [[0.5, 0.5], [5.5, 3.5]])
+
+References
+----------
+Processes 2024, 12(5), 855. DOI: 10.3390/pr12050855
 """
 
 from planner.algorithms import ALGORITHMS, AlgorithmSpec

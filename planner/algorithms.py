@@ -87,7 +87,14 @@ class AlgorithmSpec:
     smooths: bool = False
 
     def param(self, name: str) -> ParamInfo:
-        """The declared option ``name`` (KeyError if it has none)."""
+        """The declared option ``name`` (KeyError if it has none).
+
+        Examples
+        --------
+        >>> spec = ALGORITHMS["ia-star"]
+        >>> spec.param("D").unit, spec.param("k").default
+        ('m', 1.0)
+        """
         for param in self.params:
             if param.name == name:
                 return param
@@ -95,7 +102,13 @@ class AlgorithmSpec:
 
     @property
     def defaults(self) -> dict[str, Any]:
-        """Every option with its default."""
+        """Every option with its default.
+
+        Examples
+        --------
+        >>> ALGORITHMS["dijkstra"].defaults["corner_cutting"]
+        True
+        """
         return {param.name: param.default for param in self.params}
 
 

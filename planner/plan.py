@@ -82,7 +82,7 @@ def _spec(algorithm: str) -> AlgorithmSpec:
     return spec
 
 
-def prepare(
+def validate_query(
     grid: GridMap, start: object, goal: object, algorithm: str, options: dict[str, Any]
 ) -> tuple[AlgorithmSpec, Cell, Cell, dict[str, Any], Callable[[], bool] | None]:
     """Check a whole query; return the spec, the cells, the resolved options and ``should_stop``.
@@ -164,7 +164,7 @@ def search(
     >>> events[-1].path
     ((0.5, 0.5), (0.5, 1.5), (0.5, 2.5), (1.5, 2.5), (2.5, 2.5))
     """
-    spec, start_cell, goal_cell, resolved, should_stop = prepare(
+    spec, start_cell, goal_cell, resolved, should_stop = validate_query(
         grid, start, goal, algorithm, options
     )
     return spec.events_fn(grid, start_cell, goal_cell, **resolved, should_stop=should_stop)
@@ -266,7 +266,7 @@ def plan(
             f"engine={engine!r} is not one of {', '.join(ENGINES)}. Pass engine='auto' "
             "(the kernel where possible), 'reference' or 'kernel'."
         )
-    spec, start_cell, goal_cell, resolved, should_stop = prepare(
+    spec, start_cell, goal_cell, resolved, should_stop = validate_query(
         grid, start, goal, algorithm, options
     )
     if engine != "reference":
@@ -322,7 +322,7 @@ def _plan_reference(
         obstacle_rate=started.obstacle_rate,
         weight=started.weight,
         metrics=compute_metrics(elapsed, finished.expanded, finished.generated, path),
-        options=_public_options(options),
+        options=dict(options),
         engine="reference",
     )
 
@@ -382,10 +382,6 @@ def _plan_kernel(
         obstacle_rate=rate,
         weight=weight,
         metrics=compute_metrics(elapsed, outcome.expanded, outcome.generated, points),
-        options=_public_options(options),
+        options=dict(options),
         engine="kernel",
     )
-
-
-def _public_options(options: dict[str, Any]) -> dict[str, Any]:
-    return dict(options)

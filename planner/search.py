@@ -20,9 +20,10 @@ event for event):
    (§3.5 step 8).
 3. Pop the entry with the smallest key ``(f, −g, seq)``: the lowest ``f``;
    among equal ``f`` the larger ``g`` (the node deeper along its path, which
-   tends to reach G sooner); among equal ``g`` the earlier push (``seq`` counts
-   every push). An entry whose cell is already closed is stale (the cell was
-   improved and pushed again) and is skipped.
+   tends to reach G sooner); among equal ``f`` and ``g`` the earlier push
+   (``seq`` counts every push; ALGORITHM.md §2). An entry whose cell is
+   already closed is stale (the cell was improved and pushed again) and is
+   skipped.
 4. Close the cell and yield ``NodeExpanded`` (§3.5 step 7). If it is G, stop
    with ``FOUND`` and rebuild the path from the parents (§3.5 steps 3 and 9).
 5. For each child in the move order 1..8 (§3.5 step 4) that is on the map,
@@ -33,9 +34,12 @@ event for event):
    never reopened. Go to 2.
 
 ``generated`` counts the distinct cells ever opened (S included), ``expanded``
-the closed cells. With an admissible heuristic, ``w = 1`` and a consistent
-heuristic (Euclidean, octile, Chebyshev, zero) the path is optimal; with
-``w > 1`` it is at most ``w`` times longer than optimal.
+the closed cells. With ``w = 1`` and a consistent heuristic (Euclidean,
+octile, Chebyshev or zero: none drops by more than the cost of a move) the
+path is optimal although closed cells are never reopened; with ``w > 1`` it is
+at most ``w`` times longer than optimal (the weighted-A* bound, which also
+holds without reopening). Manhattan can overestimate a diagonal move, so it
+gives no such guarantee.
 
 References
 ----------
@@ -171,7 +175,7 @@ def best_first_events(
     """
     resolution = grid.resolution
     is_free = free_test(grid)
-    # A nested list reads faster than the array, cell by cell.
+    # A nested list reads faster than the numpy array, cell by cell.
     weights: list[list[float]] | None = None
     scalar_weight = 0.0
     if isinstance(weight, np.ndarray):
@@ -180,7 +184,7 @@ def best_first_events(
         scalar_weight = float(weight)
 
     def weight_at(cell: Cell) -> float:
-        # IA* change (Eq. 9): the heuristic weight, one per query or one per node.
+        # IA* change 1 (Eq. 9): w = 1 − ln P weights h, one w per query or one per node.
         return weights[cell[1]][cell[0]] if weights is not None else scalar_weight
 
     yield SearchStarted(algorithm, start, goal, obstacle_rate, reported_weight)
@@ -226,7 +230,9 @@ def best_first_events(
         if cell == goal:  # §3.5 step 3
             status = SearchStatus.FOUND
             break
-        # §3.5 steps 4–6: the children that the corner rule allows (Fig. 7 for IA*).
+        # §3.5 steps 4–6: generate the children and evaluate them.
+        # IA* change 2 (§3.3, Fig. 7): without corner cutting, an obstacle beside a
+        # diagonal removes that diagonal child.
         g_cell = g[cell]
         for child, move in children(is_free, cell, corner_cutting):
             if child in closed:

@@ -28,8 +28,9 @@ the distance to the segment (the projection of C clamped to AB) agrees with it
 wherever the foot of the perpendicular lies on AB, never divides by
 ``x_a − x_b``, and does not reject a segment because of an obstacle beyond its
 ends. Eq. 13 sets ``r = res/√2``, the radius of the circle around one cell, and
-requires ``D > r``: exactly the condition under which a safe segment cannot
-touch any obstacle cell. A smaller D is rejected.
+requires ``D > r``: since every obstacle cell lies inside the circle of radius
+r around its centre, a segment farther than r from every centre cannot touch
+an obstacle cell. A smaller D is rejected.
 
 Every segment smoothing adds is safe (fallback steps excepted, which the events
 mark), and the path never gets longer: each kept segment replaces a piece of
