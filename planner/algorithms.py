@@ -71,6 +71,8 @@ class AlgorithmSpec:
         For the best-first algorithms: ``setup_fn(grid, start, goal,
         **options) -> BestFirstSetup``, the search the options describe (the
         kernel runs it); None otherwise.
+    setup_options : tuple of str
+        The options ``setup_fn`` takes (the rest go to smoothing and the loop).
     kernel : {"best-first", "theta-star"} or None
         Which compiled kernel can run it; None when only the generator can.
     smooths : bool
@@ -83,6 +85,7 @@ class AlgorithmSpec:
     events_fn: EventsFn
     description: str = ""
     setup_fn: SetupFn | None = None
+    setup_options: tuple[str, ...] = ()
     kernel: KernelKind | None = None
     smooths: bool = False
 
@@ -167,10 +170,6 @@ def astar_setup(
         corner_cutting=corner_cutting,
         reported_weight=float(weight),
     )
-
-
-def _setup_options(options: Mapping[str, Any], names: tuple[str, ...]) -> dict[str, Any]:
-    return {name: options[name] for name in names if name in options}
 
 
 def best_first_plan_events(
@@ -315,6 +314,7 @@ def _build_registry() -> dict[str, AlgorithmSpec]:
             events_fn=dijkstra_events,
             description="Uniform-cost best-first search (h = 0): optimal, expands the most.",
             setup_fn=dijkstra_setup,
+            setup_options=("corner_cutting",),
             kernel="best-first",
             smooths=True,
         ),
@@ -325,6 +325,7 @@ def _build_registry() -> dict[str, AlgorithmSpec]:
             events_fn=astar_events,
             description="Traditional A* (paper §2.2): f = g + w·h, Euclidean h, corner cutting.",
             setup_fn=astar_setup,
+            setup_options=("heuristic", "corner_cutting", "weight"),
             kernel="best-first",
             smooths=True,
         ),
@@ -336,6 +337,7 @@ def _build_registry() -> dict[str, AlgorithmSpec]:
             description="The paper's IA*: obstacle-rate weight (Eq. 6, 9), child-node rules "
             "(Fig. 7) and bidirectional smoothing (§3.4).",
             setup_fn=improved_astar.ia_star_setup,
+            setup_options=("heuristic", "use_weight", "child_rules", "per_node_p"),
             kernel="best-first",
             smooths=True,
         ),
@@ -365,19 +367,24 @@ def _build_registry() -> dict[str, AlgorithmSpec]:
 ALGORITHMS: dict[str, AlgorithmSpec] = _build_registry()
 """Every registered algorithm by name, in a stable order (the paper's three first)."""
 
-SETUP_OPTION_NAMES: dict[str, tuple[str, ...]] = {
-    "dijkstra": ("corner_cutting",),
-    "astar": ("heuristic", "corner_cutting", "weight"),
-    "ia-star": ("heuristic", "use_weight", "child_rules", "per_node_p"),
-}
-"""For each best-first algorithm, the options its ``setup_fn`` takes."""
-
 
 def setup_for(
     name: str, grid: GridMap, start: Cell, goal: Cell, options: Mapping[str, Any]
 ) -> BestFirstSetup:
-    """The :class:`BestFirstSetup` that ``options`` describe for the best-first ``name``."""
+    """The :class:`BestFirstSetup` that resolved ``options`` describe for best-first ``name``.
+
+    Both engines start from it: the reference through ``events_fn``, the kernel
+    in ``planner.plan``.
+
+    Examples
+    --------
+    >>> grid = GridMap([[False] * 3] * 3)
+    >>> setup = setup_for("astar", grid, (0, 0), (2, 2), ALGORITHMS["astar"].defaults)
+    >>> setup.heuristic, setup.weight, setup.corner_cutting
+    ('euclidean', 1.0, True)
+    """
     spec = ALGORITHMS[name]
     if spec.setup_fn is None:
         raise KeyError(f"{name} is not a best-first algorithm")
-    return spec.setup_fn(grid, start, goal, **_setup_options(options, SETUP_OPTION_NAMES[name]))
+    given = {option: options[option] for option in spec.setup_options if option in options}
+    return spec.setup_fn(grid, start, goal, **given)
