@@ -103,7 +103,11 @@ def _text(path: Path | None, raw: bytes, line: int) -> str:
 
 
 def parse(
-    data: bytes, path: Path | None = None, *, max_cells: int = DEFAULT_MAX_CELLS
+    data: bytes,
+    path: Path | None = None,
+    *,
+    resolution: float = 1.0,
+    max_cells: int = DEFAULT_MAX_CELLS,
 ) -> LoadedMap:
     """Parse the bytes of a ``.map`` file.
 
@@ -152,8 +156,12 @@ def parse(
         raise MapFormatError(path, 5 + row_index, column + 1, found=shown, expected=_ALPHABET)
     occupancy = (codes == _BLOCKED)[::-1]  # file rows run top to bottom
     name = path.name.removesuffix(".map") if path is not None else "movingai"
+    try:
+        grid = GridMap(occupancy, resolution)
+    except ValueError as error:  # a bad resolution option
+        raise MapFormatError(path, found=str(error), expected="a valid resolution") from None
     return LoadedMap(
-        GridMap(occupancy),
+        grid,
         name,
         "Moving AI benchmark map",
         source=None if path is None else str(path),
@@ -161,10 +169,14 @@ def parse(
 
 
 def read(
-    path: Path, *, max_bytes: int = DEFAULT_MAX_BYTES, max_cells: int = DEFAULT_MAX_CELLS
+    path: Path,
+    *,
+    resolution: float = 1.0,
+    max_bytes: int = DEFAULT_MAX_BYTES,
+    max_cells: int = DEFAULT_MAX_CELLS,
 ) -> LoadedMap:
-    """Read a ``.map`` file; see :func:`parse`. The format has no resolution (1 per cell)."""
-    return parse(read_bytes(path, max_bytes), path, max_cells=max_cells)
+    """Read a ``.map`` file; see :func:`parse`. The format has no resolution: pass one (metres)."""
+    return parse(read_bytes(path, max_bytes), path, resolution=resolution, max_cells=max_cells)
 
 
 def format_map(grid: GridMap) -> str:

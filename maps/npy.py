@@ -11,6 +11,7 @@ Pickled object arrays are never loaded.
 from __future__ import annotations
 
 import io
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -39,6 +40,12 @@ def parse(
         dtype, or values other than 0, 1 and 2.
     """
     stream = io.BytesIO(data)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # numpy warns on odd (e.g. Python 2) headers it can read
+        return _parse(stream, path, resolution, max_cells)
+
+
+def _parse(stream: io.BytesIO, path: Path | None, resolution: float, max_cells: int) -> LoadedMap:
     try:
         version = np.lib.format.read_magic(stream)
         read_header = (
