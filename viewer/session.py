@@ -16,7 +16,9 @@ Position ``cursor`` runs from 0 to ``timeline_length``:
   grid path appears.
 * ``T < cursor ≤ T + M`` (``M`` = smoothing segment checks): the ``cursor − T``-th
   :class:`~planner.events.SegmentChecked` of the bidirectional smoothing is the
-  segment being tried. At ``timeline_length`` the final path appears.
+  segment being tried.
+* ``T + M + 1`` (= ``timeline_length`` when there was smoothing, else ``T``):
+  the finished plan, with the final path.
 
 Why the OPEN/CLOSED sets come from arrays, not from replaying events: the
 finished plan comes from the compiled kernel, and its
@@ -114,12 +116,14 @@ DEFAULT_SPEED = 25.0
 WALK_BUDGET = 50_000
 """Most expansions one action walks the event generator forward (keeps each call bounded)."""
 
-EAGER_WALK = 20_000
-"""Walk the whole generator when a plan is made if it has at most this many expansions.
+EAGER_SMOOTHING_CELLS = 64
+"""Trace the smoothing at once when the raw path has at most this many cells.
 
-That is what makes the smoothing steps (which come after the search in the
-event stream) part of the timeline at once on small and medium maps; on larger
-ones they join the timeline when stepping reaches the end of the search.
+Tracing replays the reference smoother (about 0.1 ms per segment check in
+Python), while the plan's own smoothing runs compiled. A long path's trace is
+left to a background worker so that an edit returns as soon as the new plan is
+ready: until the trace arrives the timeline ends at T (where the final path is
+already shown), and then grows by the smoothing checks.
 """
 
 
@@ -154,6 +158,8 @@ class Change:
     """Edit mode, brush size or playback speed changed."""
     history: bool = False
     """Undo/redo availability changed."""
+    timeline: bool = False
+    """The timeline grew (the smoothing steps of a long path arrived from the background)."""
 
     def __or__(self, other: Change) -> Change:
         return Change(
@@ -266,11 +272,13 @@ class Frame:
     @property
     def progress(self) -> str:
         """The progress line: "step t of T · expanded · open"."""
-        if self.phase == "search" or self.timeline_length == self.search_steps:
-            head = f"step {min(self.cursor, self.search_steps)} of {self.search_steps}"
-        else:
-            checks = self.timeline_length - self.search_steps
+        if self.phase == "smoothing":
+            checks = self.timeline_length - self.search_steps - 1
             head = f"smoothing check {self.cursor - self.search_steps} of {checks}"
+        elif self.phase == "done" and self.timeline_length > self.search_steps:
+            head = f"step {self.search_steps} of {self.search_steps}, smoothed"
+        else:
+            head = f"step {min(self.cursor, self.search_steps)} of {self.search_steps}"
         return f"{head} · {self.expanded} expanded · {self.open_size} in OPEN"
 
 
@@ -296,6 +304,7 @@ class _Timeline:
         self._make_events = events
         self._events: Iterator[Event] | None = None
         self.exhausted = False
+        self.search_finished = False
         self.aco = result.algorithm == "aco"
         self.record: SearchRecord = result.record
         self.search_steps = int(self.record.expansion_order.shape[0])
@@ -307,41 +316,47 @@ class _Timeline:
         self.segment_positions: list[int] = []
         self.ant_iterations: list[AntIteration] = []
         self.smoothing_expected = smoothing and result.success
-        self._smoothing_preloaded = False
+        self.smoothing_ready = not self.smoothing_expected
         self.disagreement: int | None = None
         if self.aco:
             # ACO has no expansions: its steps are iterations, known only from the events.
             self.walk_all()
             self.search_steps = len(self.ant_iterations)
-        elif self.smoothing_expected:
-            self._preload_smoothing()
+        elif self.smoothing_expected and len(result.raw_path) <= EAGER_SMOOTHING_CELLS:
+            self.install_smoothing(self.trace_smoothing())
 
-    def _preload_smoothing(self) -> None:
+    def trace_smoothing(self) -> list[Event]:
         """Smoothing's events straight from the raw path, so no search has to be re-run.
 
         The generator yields the same events after ``SearchFinished``
-        (``planner.smoothing.final_path_events``); asking the smoother alone
-        makes them part of the timeline at once even on a 1000×1000 map.
+        (``planner.smoothing.final_path_events``). This reads only immutable
+        inputs, so the background worker may call it without the session's lock.
         """
-        smoother = getattr(getattr(planner, "smoothing", None), "smoothing_events", None)
         options = dict(self.result.options)
-        if smoother is None:
-            if self.search_steps <= EAGER_WALK:
-                self.walk_all()
-            return
-        events = smoother(
-            self.grid, self.result.raw_path, k=options.get("k", 1.0), D=options.get("D")
+        return list(
+            planner.smoothing.smoothing_events(
+                self.grid, self.result.raw_path, k=options.get("k", 1.0), D=options.get("D")
+            )
         )
+
+    def install_smoothing(self, events: Iterable[Event]) -> bool:
+        """Add the traced smoothing steps to the timeline; False if they were already there."""
+        if self.smoothing_ready:
+            return False
         for event in events:
             if isinstance(event, SegmentChecked):
                 self.segment_positions.append(len(self.smoothing_events))
             if isinstance(event, (SmoothingStarted, SegmentChecked, PathNodeKept)):
                 self.smoothing_events.append(event)
-        self._smoothing_preloaded = True
+        self.smoothing_ready = True
+        return True
 
     @property
     def length(self) -> int:
-        return self.search_steps + len(self.segment_positions)
+        # T, then one step per segment check, then one "smoothing finished" step (the final
+        # path alone, no candidate drawn) when there were checks.
+        checks = len(self.segment_positions)
+        return self.search_steps + (checks + 1 if checks else 0)
 
     # walking the generator --------------------------------------------------------
     def _next(self) -> Event | None:
@@ -375,21 +390,18 @@ class _Timeline:
         elif isinstance(event, AntIteration):
             self.ant_iterations.append(event)
         elif isinstance(event, SearchFinished):
-            pass
-        elif not self._smoothing_preloaded:
-            if isinstance(event, SegmentChecked):
-                self.segment_positions.append(len(self.smoothing_events))
-            if isinstance(event, (SmoothingStarted, SegmentChecked, PathNodeKept)):
-                self.smoothing_events.append(event)
+            self.search_finished = True
+        # Smoothing events are ignored here: the timeline has them from trace_smoothing().
 
     def walk_to(self, t: int, budget: int = WALK_BUDGET) -> bool:
         """Walk until the state after ``t`` expansions is complete; False if over budget."""
-        if self.exhausted or self.expanded_seen > t:
+        if self.walked(t):
             return True
         if t - self.expanded_seen > budget:
             return False
-        # The children of expansion t-1 are complete once expansion t starts (or the search ends).
-        while not self.exhausted and self.expanded_seen <= t:
+        # The children of expansion t-1 are complete once expansion t starts (or the search
+        # ends); the smoothing events after SearchFinished are not needed, so stop there.
+        while not self.walked(t):
             self._next()
         return True
 
@@ -398,7 +410,7 @@ class _Timeline:
             self._next()
 
     def walked(self, t: int) -> bool:
-        return self.exhausted or self.expanded_seen > t
+        return self.exhausted or self.search_finished or self.expanded_seen > t
 
     # state as of t ------------------------------------------------------------------
     def values_at(self, cell: Cell, t: int) -> tuple[float, float, float, Cell | None] | None:
@@ -412,6 +424,67 @@ class _Timeline:
                 break
             best = (g, h, f, parent)
         return best
+
+
+class _SmoothingWorker:
+    """One background thread that traces the smoothing of the newest long plan.
+
+    Only the newest submitted timeline matters: a drag stroke on a big map
+    submits one per edit, and the stale ones are skipped, not traced.
+    """
+
+    def __init__(self, deliver: Callable[[_Timeline, list[Event]], None]) -> None:
+        self._deliver = deliver
+        self._cond = threading.Condition()
+        self._job: _Timeline | None = None
+        self._busy = False
+        self._closed = False
+        self._thread: threading.Thread | None = None
+
+    def submit(self, timeline: _Timeline) -> None:
+        with self._cond:
+            if self._closed:
+                return
+            self._job = timeline
+            if self._thread is None:
+                self._thread = threading.Thread(
+                    target=self._run, name="iastar-smoothing-trace", daemon=True
+                )
+                self._thread.start()
+            self._cond.notify_all()
+
+    def _run(self) -> None:
+        while True:
+            with self._cond:
+                while self._job is None and not self._closed:
+                    self._cond.wait()
+                job = self._job
+                if self._closed or job is None:
+                    return
+                self._job = None
+                self._busy = True
+            try:
+                if not job.smoothing_ready:
+                    self._deliver(job, job.trace_smoothing())
+            except Exception:
+                log.exception("tracing the smoothing in the background failed")
+            finally:
+                with self._cond:
+                    self._busy = False
+                    self._cond.notify_all()
+
+    def wait_idle(self, timeout: float | None) -> bool:
+        with self._cond:
+            return self._cond.wait_for(lambda: self._job is None and not self._busy, timeout)
+
+    def close(self) -> None:
+        with self._cond:
+            self._closed = True
+            self._job = None
+            self._cond.notify_all()
+            thread = self._thread
+        if thread is not None and thread is not threading.current_thread():
+            thread.join(timeout=5.0)
 
 
 # -- the session ------------------------------------------------------------------
@@ -481,6 +554,7 @@ class Session:
         self._inspected_cell: Cell | None = None
         self._stroke: Document | None = None
         self._stroke_cells = 0
+        self._worker = _SmoothingWorker(self._deliver_smoothing)
         if grid is not None:
             loaded = maps.LoadedMap(grid, "custom", "a grid given in memory")
         else:
@@ -489,6 +563,7 @@ class Session:
         self._doc = doc
         self._timeline = self._plan(doc, self._algorithm, self._options_given(), MapRejected)
         self._cursor = self._timeline.length
+        self._submit_smoothing()
 
     # -- subscription ---------------------------------------------------------------
     def subscribe(self, callback: Callable[[Change], None]) -> Callable[[], None]:
@@ -770,9 +845,14 @@ class Session:
             [0, 0.9], or no two free cells to use as S and G.
         """
         with self._acting():
-            for name, value in (("width", width), ("height", height)):
-                if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
+            for name, value in (("width", width), ("height", height), ("seed", seed)):
+                whole = isinstance(value, (int, np.integer)) or (
+                    isinstance(value, float) and value.is_integer()
+                )
+                if isinstance(value, bool) or not whole:
                     raise MapRejected(f"Random map {name} must be a whole number; got {value!r}.")
+            width, height, seed = int(width), int(height), int(seed)
+            for name, value in (("width", width), ("height", height)):
                 if not 2 <= value <= 1024:
                     raise MapRejected(
                         f"Random map {name}={value} is out of range; pick 2..1024 cells."
@@ -836,12 +916,13 @@ class Session:
 
     def _restore(self, pop: Callable[[], Document], push_back: Callable[[], Document]) -> None:
         doc = pop()
+        given = self._fit_options(doc.grid)
         try:
-            timeline = self._plan(doc, self._algorithm, self._fit_options(doc.grid), EditRefused)
+            timeline = self._plan(doc, self._algorithm, given, EditRefused)
+            self._commit(doc, timeline, given=given, history=True)
         except SessionError:
             push_back()  # put the history back as it was
             raise
-        self._commit(doc, timeline, history=True)
 
     # -- edits ------------------------------------------------------------------------
     def set_edit_mode(self, mode: str) -> None:
@@ -962,8 +1043,8 @@ class Session:
             verb = "add" if blocked else "erase"
             if self._stroke is not None:
                 timeline = self._plan(doc, self._algorithm, self._options_given(), EditRefused)
+                self._commit(doc, timeline)
                 self._stroke_cells += len(on_map)
-                self._commit(doc, timeline, map=True)
             else:
                 self._replace_document(doc, f"{verb} {len(on_map)} cell(s)")
 
@@ -1009,9 +1090,7 @@ class Session:
                 return
             given = self._fit_options(self._doc.grid, name)
             timeline = self._plan(self._doc, name, given, OptionRefused)
-            self._algorithm = name
-            self._given[name] = given
-            self._commit(self._doc, timeline, options=True)
+            self._commit(self._doc, timeline, algorithm=name, given=given)
 
     def set_option(self, name: str, value: Any) -> None:
         """Set option ``name`` of the current algorithm, validated by its ``ParamInfo``.
@@ -1040,8 +1119,7 @@ class Session:
                 return
             given[name] = checked
             timeline = self._plan(self._doc, self._algorithm, given, OptionRefused)
-            self._given[self._algorithm] = given
-            self._commit(self._doc, timeline, options=True)
+            self._commit(self._doc, timeline, given=given)
 
     def set_compare(self, on: bool) -> None:
         """Show or hide the traditional A* run beside the current one."""
@@ -1158,12 +1236,10 @@ class Session:
     def _move_cursor(self, target: int, *, walk: bool, force: bool = False) -> None:
         timeline = self._timeline
         target = max(0, target)
-        if walk and target >= timeline.search_steps and not timeline.exhausted:
-            # Stepping into the smoothing phase: its steps are known only from the events.
-            if timeline.walk_to(timeline.search_steps):
-                timeline.walk_all()
-        elif walk:
-            timeline.walk_to(target)
+        if walk:
+            if target > timeline.search_steps:
+                self._ensure_smoothing()  # stepping on past T: the smoothing steps are needed now
+            timeline.walk_to(min(target, timeline.search_steps))
         target = min(target, timeline.length)
         if target != self._cursor or force:
             changed = target != self._cursor
@@ -1370,20 +1446,37 @@ class Session:
         given = self._fit_options(doc.grid)
         timeline = self._plan(doc, self._algorithm, given, EditRefused)
         before = self._doc
-        self._given[self._algorithm] = given
-        self._commit(doc, timeline)
+        self._commit(doc, timeline, given=given)
         self._history.record(Edit(label, before, doc))
         self._changed(history=True)
 
     def _commit(
-        self, doc: Document, timeline: _Timeline, *, history: bool = False, **flags: bool
+        self,
+        doc: Document,
+        timeline: _Timeline,
+        *,
+        algorithm: str | None = None,
+        given: dict[str, Any] | None = None,
+        history: bool = False,
     ) -> None:
-        """Install a new document and plan (everything that can fail is already done)."""
+        """Install a new document, settings and plan in one step.
+
+        The only thing here that can fail is the comparison run for a new query;
+        it runs before anything is assigned, so a failure changes nothing.
+        """
         old = self._doc
-        compare = self._plan_compare(doc) if self._compare_on else None
+        same_query = old.grid is doc.grid and old.start == doc.start and old.goal == doc.goal
+        compare = self._compare
+        if self._compare_on and not same_query:
+            compare = self._plan_compare(doc)
+        options_changed = False
+        if algorithm is not None and algorithm != self._algorithm:
+            self._algorithm = algorithm
+            options_changed = True
+        if given is not None and given != self._given.get(self._algorithm, {}):
+            self._given[self._algorithm] = given
+            options_changed = True
         was_at_end = self._cursor >= self._timeline.length
-        map_changed = old.grid is not doc.grid
-        markers = old.start != doc.start or old.goal != doc.goal
         self._doc = doc
         self._timeline = timeline
         self._compare = compare
@@ -1393,15 +1486,49 @@ class Session:
         if self._inspected_cell is not None and not doc.grid.in_bounds(self._inspected_cell):
             self._inspected_cell = None
         self._changed(
-            map=map_changed or flags.get("map", False),
-            markers=markers,
+            map=old.grid is not doc.grid,
+            markers=old.start != doc.start or old.goal != doc.goal,
             search=True,
             cursor=True,
-            compare=self._compare_on,
+            compare=self._compare_on and not same_query,
             inspect=True,
-            options=flags.get("options", False),
+            options=options_changed,
             history=history,
         )
+        self._submit_smoothing()
+
+    # -- the background smoothing trace ------------------------------------------------------
+    def _submit_smoothing(self) -> None:
+        if not self._timeline.smoothing_ready:
+            self._worker.submit(self._timeline)
+
+    def _deliver_smoothing(self, timeline: _Timeline, events: list[Event]) -> None:
+        # Runs on the worker thread: install only if that plan is still the current one.
+        with self._acting():
+            if timeline is not self._timeline:
+                return
+            was_at_end = self._cursor >= timeline.length
+            if timeline.install_smoothing(events):
+                if was_at_end:
+                    self._cursor = timeline.length
+                self._changed(timeline=True, cursor=True)
+
+    def _ensure_smoothing(self) -> None:
+        """Trace the smoothing now (under the lock) when stepping needs it before the worker."""
+        timeline = self._timeline
+        if not timeline.smoothing_ready and timeline.install_smoothing(timeline.trace_smoothing()):
+            self._changed(timeline=True)
+
+    def wait_idle(self, timeout: float | None = 10.0) -> bool:
+        """Wait until the background smoothing trace (if any) is installed; True if it was.
+
+        Do not call this while holding :attr:`lock`: the worker needs the lock to install.
+        """
+        return self._worker.wait_idle(timeout)
+
+    def close(self) -> None:
+        """Stop the background worker (the session stays usable; traces then run on demand)."""
+        self._worker.close()
 
 
 # -- helpers ----------------------------------------------------------------------
@@ -1474,11 +1601,10 @@ def _phase(cursor: int, T: int, length: int) -> Literal["search", "smoothing", "
 
 def _smoothing_fields(timeline: _Timeline, cursor: int) -> dict[str, Any]:
     j = cursor - timeline.search_steps
-    if j <= 0 or not timeline.segment_positions:
-        return {}
+    if j <= 0 or j > len(timeline.segment_positions):
+        return {}  # before smoothing, or at the end (the final path alone)
     events = timeline.smoothing_events
     positions = timeline.segment_positions
-    j = min(j, len(positions))
     end = positions[j] if j < len(positions) else len(events)
     turning: tuple[Point, ...] = ()
     kept: list[Point] = []

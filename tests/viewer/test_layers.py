@@ -182,7 +182,7 @@ def test_session_layers_show_paths_only_once_reached(session: Session) -> None:
 def test_smoothing_layer_reports_the_candidate_and_its_verdict(session: Session) -> None:
     T = session.search_steps
     verdicts = set()
-    for j in range(1, session.timeline_length - T + 1):
+    for j in range(1, session.timeline_length - T):  # the last step is "finished"
         frame = session.frame_at(T + j)
         layer = layers.smoothing_layer(session.grid, frame)
         assert layer is not None and frame.segment is not None
@@ -193,6 +193,7 @@ def test_smoothing_layer_reports_the_candidate_and_its_verdict(session: Session)
         verdicts.add(frame.segment.safe)
     assert verdicts == {True, False}  # the wall makes some candidates unsafe
     assert layers.smoothing_layer(session.grid, session.frame_at(T)) is None
+    assert layers.smoothing_layer(session.grid, session.frame()) is None  # at the end
 
 
 def test_inspected_chain_runs_back_to_start(session: Session) -> None:

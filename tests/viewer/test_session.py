@@ -234,7 +234,7 @@ def test_smoothing_steps_follow_the_generators_segment_checks(session: Session) 
     )
     checks = [e for e in events if isinstance(e, SegmentChecked)]
     T = session.search_steps
-    assert checks and session.timeline_length == T + len(checks)
+    assert checks and session.timeline_length == T + len(checks) + 1
     for j, check in enumerate(checks, start=1):
         frame = session.frame_at(T + j)
         assert frame.segment is not None
@@ -244,10 +244,14 @@ def test_smoothing_steps_follow_the_generators_segment_checks(session: Session) 
             check.safe,
         )
         assert frame.segment.obstacle == check.nearest_obstacle
-        assert frame.phase == ("done" if T + j == session.timeline_length else "smoothing")
+        assert frame.phase == "smoothing"
         assert frame.raw_path == session.result.raw_path
-    assert session.frame_at(T + 1).path.shape == (0, 2)  # the final path only at the end
-    np.testing.assert_array_equal(session.frame().path, session.result.path)
+        assert frame.path.shape == (0, 2)  # the final path only at the end
+    end = session.frame()
+    assert end.phase == "done" and end.segment is None
+    np.testing.assert_array_equal(end.path, session.result.path)
+    assert end.progress.startswith(f"step {T} of {T}, smoothed")
+    assert session.frame_at(T + 1).progress.startswith(f"smoothing check 1 of {len(checks)}")
 
 
 def test_step_back_and_forth_lands_on_the_same_frames(session: Session) -> None:
@@ -611,3 +615,60 @@ def test_a_1000_by_1000_map_opens_edits_and_scrubs() -> None:
     session.step(3)
     assert session.cursor == min(cursor + 3, session.timeline_length)
     assert session.frame().expanded == min(session.cursor, session.search_steps)
+
+
+# -- long paths: the smoothing trace in the background -------------------------------------
+
+
+def zigzag_grid(width: int = 130) -> GridMap:
+    occupancy = np.zeros((7, width), dtype=bool)
+    for x in range(10, width - 5, 20):
+        occupancy[0:5, x] = True  # walls from below ...
+        occupancy[2:7, x + 10] = True  # ... and from above: the path weaves
+    return GridMap(occupancy)
+
+
+def segment_checks(session: Session) -> list[SegmentChecked]:
+    events = planner.search(
+        session.grid, session.start, session.goal, session.algorithm, **session.options
+    )
+    return [e for e in events if isinstance(e, SegmentChecked)]
+
+
+def test_a_long_paths_smoothing_steps_arrive_from_the_background() -> None:
+    session = Session(grid=zigzag_grid(), start=(0, 3), goal=(129, 3))
+    try:
+        assert len(session.result.raw_path) > 64  # long enough to be traced in the background
+        assert session.wait_idle()
+        checks = segment_checks(session)
+        assert session.timeline_length == session.search_steps + len(checks) + 1
+        assert session.cursor == session.timeline_length  # the cursor followed the end
+        seen: list[Change] = []
+        session.subscribe(seen.append)
+        session.paint([(60, 0)], True)
+        assert session.wait_idle()
+        assert any(change.timeline for change in seen)
+        checks = segment_checks(session)
+        assert session.timeline_length == session.search_steps + len(checks) + 1
+        last = session.frame_at(session.timeline_length - 1).segment
+        assert last is not None and (last.a, last.b) == (checks[-1].a, checks[-1].b)
+    finally:
+        session.close()
+
+
+def test_stepping_past_t_traces_the_smoothing_at_once(monkeypatch: pytest.MonkeyPatch) -> None:
+    from viewer import session as module
+
+    monkeypatch.setattr(module._SmoothingWorker, "submit", lambda self, timeline: None)
+    session = Session(grid=zigzag_grid(), start=(0, 3), goal=(129, 3))
+    T = session.search_steps
+    assert session.timeline_length == T  # no trace yet: the timeline ends at T ...
+    frame = session.frame()
+    assert frame.phase == "done"  # ... where the final (compiled) path is already shown
+    np.testing.assert_array_equal(frame.path, session.result.path)
+    session.step(1)
+    checks = segment_checks(session)
+    assert session.timeline_length == T + len(checks) + 1
+    assert session.cursor == T + 1
+    segment = session.frame().segment
+    assert segment is not None and (segment.a, segment.b) == (checks[0].a, checks[0].b)
