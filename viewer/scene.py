@@ -426,7 +426,8 @@ class SceneView:
             self._remove("/search/compare")
             self._remove("/paths/compare")
             return
-        points = layers.compare_closed_centers(grid, result.record)
+        # Just above the search layer's sprites, smaller, so both runs' search spaces show.
+        points = layers.compare_closed_centers(grid, result.record, 3 * layers.Z.search * res)
         if len(points):
             self._put(
                 "/search/compare",
