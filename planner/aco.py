@@ -20,13 +20,17 @@ comes from one ``numpy.random.default_rng(seed)``: the same seed, map and
 options give the same tours, events and result.
 
 The defaults (20 ants, α = 1, β = 7, ρ = 0.3, Q = 1) are those of the
-widely copied MATLAB grid ACO (which used 50 ants and 100 iterations); a small
-sweep on random 30×30 and 50×50 maps found no better setting. Limitation, as
-for any Ant System with ``η = 1/d``: far from G neighbouring cells have
-almost the same ``η``, so on large open maps (≳ 70×70) the first ants are
-close to self-avoiding random walks that trap themselves, arrivals are rare
-and the tours long. It is a baseline for the paper's map sizes, not a planner
-for large maps.
+widely copied MATLAB grid ACO (which used 50 ants and 100 iterations). On our
+rebuilt paper maps a larger β (10–15) gives shorter tours (median length
+over A*'s from 1.17 down to 1.02–1.08) in no more time; the default keeps
+the classic setting. Limitations, as for any Ant System with ``η = 1/d`` and
+dying ants: far from G neighbouring cells have almost the same ``η``, so on
+large open maps (≳ 70×70) the first ants are close to self-avoiding random
+walks that trap themselves, and in a maze full of dead ends almost every ant
+dies. Then no ant may arrive in all the iterations and the status is
+NO_PATH although a path exists (a goal that truly cannot be reached is told
+apart: no ant is sent at all, see :func:`aco_events`). It is a baseline for
+the paper's map sizes, not a planner for large maps or mazes.
 
 References
 ----------
