@@ -317,21 +317,32 @@ class _Timeline:
         self.ant_iterations: list[AntIteration] = []
         self.smoothing_expected = smoothing and result.success
         self.smoothing_ready = not self.smoothing_expected
+        self.ants_ready = not self.aco
         self.disagreement: int | None = None
         if self.aco:
-            # ACO has no expansions: its steps are iterations, known only from the events.
-            self.walk_all()
-            self.search_steps = len(self.ant_iterations)
+            # ACO has no expansions: its steps are iterations, known only from its events, and
+            # walking them costs as much as the plan did, so the background worker does it.
+            self.search_steps = 0
         elif self.smoothing_expected and len(result.raw_path) <= EAGER_SMOOTHING_CELLS:
-            self.install_smoothing(self.trace_smoothing())
+            self.install_trace(self.trace())
 
-    def trace_smoothing(self) -> list[Event]:
-        """Smoothing's events straight from the raw path, so no search has to be re-run.
+    @property
+    def ready(self) -> bool:
+        """Whether every step of the timeline is known (no trace pending)."""
+        return self.smoothing_ready and self.ants_ready
 
-        The generator yields the same events after ``SearchFinished``
-        (``planner.smoothing.final_path_events``). This reads only immutable
-        inputs, so the background worker may call it without the session's lock.
+    def trace(self) -> list[Event]:
+        """The events the timeline still lacks: ACO's iterations, or the smoothing's checks.
+
+        Smoothing's come straight from the raw path (``planner.smoothing.smoothing_events``,
+        the same events the generator yields after ``SearchFinished``), so no search is
+        re-run; ACO's from a fresh run of its generator. This reads only immutable inputs,
+        so the background worker calls it without the session's lock.
         """
+        if not self.ants_ready:
+            return [e for e in self._make_events() if isinstance(e, AntIteration)]
+        if self.smoothing_ready:
+            return []
         options = dict(self.result.options)
         return list(
             planner.smoothing.smoothing_events(
@@ -339,8 +350,13 @@ class _Timeline:
             )
         )
 
-    def install_smoothing(self, events: Iterable[Event]) -> bool:
-        """Add the traced smoothing steps to the timeline; False if they were already there."""
+    def install_trace(self, events: Iterable[Event]) -> bool:
+        """Add traced steps to the timeline; False if they were already there."""
+        if not self.ants_ready:
+            self.ant_iterations = [e for e in events if isinstance(e, AntIteration)]
+            self.search_steps = len(self.ant_iterations)
+            self.ants_ready = True
+            return True
         if self.smoothing_ready:
             return False
         for event in events:
@@ -387,11 +403,9 @@ class _Timeline:
         elif isinstance(event, (NodeOpened, NodeImproved)):
             entry = (self.expanded_seen, event.g, event.h, event.f, event.parent)
             self._cell_log.setdefault(event.cell, []).append(entry)
-        elif isinstance(event, AntIteration):
-            self.ant_iterations.append(event)
         elif isinstance(event, SearchFinished):
             self.search_finished = True
-        # Smoothing events are ignored here: the timeline has them from trace_smoothing().
+        # Smoothing and ACO events are ignored here: the timeline has them from trace().
 
     def walk_to(self, t: int, budget: int = WALK_BUDGET) -> bool:
         """Walk until the state after ``t`` expansions is complete; False if over budget."""
@@ -404,10 +418,6 @@ class _Timeline:
         while not self.walked(t):
             self._next()
         return True
-
-    def walk_all(self) -> None:
-        while not self.exhausted:
-            self._next()
 
     def walked(self, t: int) -> bool:
         return self.exhausted or self.search_finished or self.expanded_seen > t
@@ -464,8 +474,8 @@ class _SmoothingWorker:
                 self._job = None
                 self._busy = True
             try:
-                if not job.smoothing_ready:
-                    self._deliver(job, job.trace_smoothing())
+                if not job.ready:
+                    self._deliver(job, job.trace())
             except Exception:
                 log.exception("tracing the smoothing in the background failed")
             finally:
@@ -1238,8 +1248,9 @@ class Session:
         target = max(0, target)
         if walk:
             if target > timeline.search_steps:
-                self._ensure_smoothing()  # stepping on past T: the smoothing steps are needed now
-            timeline.walk_to(min(target, timeline.search_steps))
+                self._ensure_trace()  # stepping on past T: the traced steps are needed now
+            if not timeline.aco:
+                timeline.walk_to(min(target, timeline.search_steps))
         target = min(target, timeline.length)
         if target != self._cursor or force:
             changed = target != self._cursor
@@ -1499,7 +1510,7 @@ class Session:
 
     # -- the background smoothing trace ------------------------------------------------------
     def _submit_smoothing(self) -> None:
-        if not self._timeline.smoothing_ready:
+        if not self._timeline.ready:
             self._worker.submit(self._timeline)
 
     def _deliver_smoothing(self, timeline: _Timeline, events: list[Event]) -> None:
@@ -1508,15 +1519,15 @@ class Session:
             if timeline is not self._timeline:
                 return
             was_at_end = self._cursor >= timeline.length
-            if timeline.install_smoothing(events):
+            if timeline.install_trace(events):
                 if was_at_end:
                     self._cursor = timeline.length
                 self._changed(timeline=True, cursor=True)
 
-    def _ensure_smoothing(self) -> None:
-        """Trace the smoothing now (under the lock) when stepping needs it before the worker."""
+    def _ensure_trace(self) -> None:
+        """Trace now (under the lock) when stepping needs the steps before the worker has them."""
         timeline = self._timeline
-        if not timeline.smoothing_ready and timeline.install_smoothing(timeline.trace_smoothing()):
+        if not timeline.ready and timeline.install_trace(timeline.trace()):
             self._changed(timeline=True)
 
     def wait_idle(self, timeout: float | None = 10.0) -> bool:

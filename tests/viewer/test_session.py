@@ -672,3 +672,28 @@ def test_stepping_past_t_traces_the_smoothing_at_once(monkeypatch: pytest.Monkey
     assert session.cursor == T + 1
     segment = session.frame().segment
     assert segment is not None and (segment.a, segment.b) == (checks[0].a, checks[0].b)
+
+
+def test_aco_steps_are_its_iterations_with_the_best_tour_so_far() -> None:
+    from planner.events import AntIteration
+
+    session = Session(grid=wall_grid(), start=(1, 1), goal=(10, 8))
+    try:
+        session.set_algorithm("aco")
+        session.set_option("iterations", 12)
+        assert session.wait_idle()
+        iterations = [
+            e
+            for e in planner.search(session.grid, session.start, session.goal, "aco", iterations=12)
+            if isinstance(e, AntIteration)
+        ]
+        assert session.search_steps == len(iterations) == 12
+        assert session.cursor == session.timeline_length == 12
+        for t in (1, 5, 12):
+            assert session.frame_at(t).ant_best_path == iterations[t - 1].best_path
+        np.testing.assert_array_equal(session.frame().path, session.result.path)
+        session.reset()
+        session.step(3)
+        assert session.frame().ant_best_path == iterations[2].best_path
+    finally:
+        session.close()
