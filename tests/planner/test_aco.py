@@ -313,3 +313,21 @@ def test_registered_under_its_binding_name() -> None:
     result = plan(grid, (0, 0), (9, 9), algorithm="aco", seed=5, iterations=10)
     assert result.raw_path == direct.raw_path and result.status is direct.status
     assert result.metrics.expanded == direct.expanded
+
+
+def test_paper_table_1_setting_on_the_rebuilt_30x30_map() -> None:
+    # 200 iterations (Table 1) with every default, on the map the viewer opens first.
+    # maps.loader, not maps: run alone under .venv/bin/pytest, the folder tests/maps
+    # shadows the package's __init__ (as tests/planner shadows planner's).
+    loader = pytest.importorskip("maps.loader")
+    loaded = loader.open_map("paper-exp1")
+    pair = loaded.default_pair
+    grid = loaded.grid
+    events = list(aco_events(grid, pair.start, pair.goal))
+    finished = finish(events)
+    assert len(iterations_of(events)) == 200
+    assert finished.status is SearchStatus.FOUND
+    optimal = optimal_length(grid, pair.start, pair.goal, corner_cutting=True)
+    assert optimal - 1e-9 <= tour_length(finished.raw_path, grid.resolution) <= 1.5 * optimal
+    for a, b in itertools.pairwise(finished.raw_path):
+        assert legal_step(grid.blocked, a, b, corner_cutting=True)
