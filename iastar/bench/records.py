@@ -10,6 +10,7 @@ what makes the results independent of the worker count.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Mapping, Sequence
 from dataclasses import asdict, dataclass, field
 from typing import Any
@@ -211,16 +212,48 @@ class RunRecord:
         return float(getattr(self, name))
 
     def as_json(self) -> dict[str, Any]:
-        """A JSON-ready dict (``inf`` becomes None so that the file stays valid JSON)."""
+        """A JSON-ready dict (``inf`` and ``nan`` become None so the file stays valid JSON)."""
         data = asdict(self)
         data["start"] = list(self.start)
         data["goal"] = list(self.goal)
         data["times_s"] = list(self.times_s)
         if self.path is not None:
             data["path"] = [[round(x, 6), round(y, 6)] for x, y in self.path]
-        else:
-            data.pop("path")
         return _finite(data)
+
+    def as_row(self) -> list[Any]:
+        """The record as one row of :data:`RUN_FIELDS` (``results.json`` stores runs as rows).
+
+        Times keep 6 significant figures, lengths 9 decimals: far below the noise of a
+        timer and the print precision of any benchmark file, and a third of the size.
+        """
+        path = None if self.path is None else [[round(x, 6), round(y, 6)] for x, y in self.path]
+        values = {
+            **{name: getattr(self, name) for name in RUN_FIELDS if hasattr(self, name)},
+            "start": list(self.start),
+            "goal": list(self.goal),
+            "time_s": _sig(self.time_s),
+            "times_s": [_sig(t) for t in self.times_s],
+            "length_m": round(self.length_m, 9) if math.isfinite(self.length_m) else None,
+            "turn_angle_deg": round(self.turn_angle_deg, 6),
+            "obstacle_rate": None if self.obstacle_rate is None else _sig(self.obstacle_rate, 12),
+            "weight": None if self.weight is None else _sig(self.weight, 12),
+            "path": path,
+        }
+        return [_finite(values[name]) for name in RUN_FIELDS]
+
+
+RUN_FIELDS: tuple[str, ...] = (
+    "suite", "map_name", "map_index", "query_index", "variant_index", "label", "variant",
+    "algorithm", "start", "goal", "status", "success", "time_s", "times_s", "expanded",
+    "generated", "length_m", "turns", "turn_angle_deg", "obstacle_rate", "weight", "engine",
+    "deterministic", "extra", "path",
+)  # fmt: skip
+"""The columns of ``results.json``'s run rows; options live once per variant in ``variants``."""
+
+
+def _sig(value: float, digits: int = 6) -> float:
+    return float(f"{value:.{digits}g}") if math.isfinite(value) else value
 
 
 def _finite(value: Any) -> Any:

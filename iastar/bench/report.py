@@ -14,6 +14,7 @@ from pathlib import Path
 from typing import Any
 
 from iastar.bench import paper_data
+from iastar.bench.records import RUN_FIELDS
 from iastar.bench.runner import Execution
 from iastar.bench.suite import Suite, SuiteOutput, SuitePlan
 from iastar.bench.tables import to_csv, to_markdown
@@ -84,13 +85,7 @@ def write_report(
             written.append(path)
     results = out / "results.json"
     results.write_text(
-        json.dumps(
-            _results(sections, command, machine, wall_s, interrupted, skipped),
-            indent=1,
-            ensure_ascii=False,
-            allow_nan=False,
-        )
-        + "\n",
+        _results_text(_results(sections, command, machine, wall_s, interrupted, skipped)),
         encoding="utf-8",
     )
     written.append(results)
@@ -100,6 +95,17 @@ def write_report(
     )
     written.append(report)
     return written
+
+
+def _results_text(data: dict[str, Any]) -> str:
+    """JSON with the header indented and one run per line (readable, diffable, compact)."""
+    runs = data.pop("runs")
+    marker = "__RUNS__"
+    text = json.dumps({**data, "runs": marker}, indent=1, ensure_ascii=False, allow_nan=False)
+    lines = ",\n".join(
+        json.dumps(row, ensure_ascii=False, allow_nan=False, separators=(",", ":")) for row in runs
+    )
+    return text.replace(json.dumps(marker), "[\n" + lines + "\n]") + "\n"
 
 
 def _results(
@@ -136,9 +142,59 @@ def _results(
                 }
                 for s in sections
             ],
-            "runs": [r.as_json() for s in sections for r in s.execution.records],
+            "variants": _variants(sections),
+            "run_fields": list(RUN_FIELDS),
+            "runs": [r.as_row() for s in sections for r in s.execution.records],
         }
     )
+
+
+def _variants(sections: Sequence[Section]) -> list[dict[str, Any]]:
+    """Each (suite, variant)'s algorithm and options, once (runs name the variant only)."""
+    seen: dict[tuple[str, str], dict[str, Any]] = {}
+    for section in sections:
+        for record in section.execution.records:
+            key = (record.suite, record.variant)
+            if key not in seen or (not seen[key]["resolved"] and record.resolved):
+                seen[key] = {
+                    "suite": record.suite,
+                    "variant": record.variant,
+                    "algorithm": record.algorithm,
+                    "options": record.options,
+                    "resolved": record.resolved,
+                }
+    return list(seen.values())
+
+
+def load_runs(path: Path) -> list[dict[str, Any]]:
+    """Read ``results.json``'s runs back as one dict per run, options included.
+
+    Parameters
+    ----------
+    path : Path
+        A ``results.json`` written by :func:`write_report`.
+
+    Returns
+    -------
+    list of dict
+        Keys: :data:`~iastar.bench.records.RUN_FIELDS` plus ``options`` and ``resolved``.
+
+    Examples
+    --------
+    >>> runs = load_runs(Path("docs/results/paper/results.json"))  # doctest: +SKIP
+    >>> sorted({run["suite"] for run in runs})  # doctest: +SKIP
+    ['ablation', 'paper-table1', 'paper-table2', 'paper-table3', 'paper-table4-6']
+    """
+    data = json.loads(Path(path).read_text(encoding="utf-8"))
+    variants = {(v["suite"], v["variant"]): v for v in data["variants"]}
+    runs = []
+    for row in data["runs"]:
+        run = dict(zip(data["run_fields"], row, strict=True))
+        variant = variants.get((run["suite"], run["variant"]), {})
+        run["options"] = variant.get("options", {})
+        run["resolved"] = variant.get("resolved", {})
+        runs.append(run)
+    return runs
 
 
 def _markdown(
@@ -164,8 +220,9 @@ def _markdown(
         f"- Total wall time: {wall_s:.1f} s",
         "- Timing: median of repeated runs of search + smoothing (ALGORITHM.md §7); kernel "
         "compilation and one warm-up run per query excluded.",
-        "- Every run, with its options and measures, is in `results.json`; every table is also "
-        "a CSV file of the same name.",
+        "- Every run, with its options and measures, is in `results.json` (runs as rows of "
+        "`run_fields`, options once per variant; `iastar.bench.report.load_runs` reads them back "
+        "as dicts); every table is also a CSV file of the same name.",
         "",
     ]
     if interrupted:

@@ -88,9 +88,39 @@ def warm_up() -> float:
         available = getattr(fast, "kernel_available", lambda: True)
         if available():
             fast.warm_up()
+    _plan_every_kernel()
     elapsed = time.perf_counter() - started
     _WARMED_UP.append(elapsed)
     return elapsed
+
+
+WARM_UP_RUNS: tuple[tuple[str, dict[str, Any]], ...] = (
+    ("astar", {}),
+    ("astar", {"corner_cutting": False, "smoothing": True}),
+    ("dijkstra", {}),
+    ("ia-star", {}),
+    ("ia-star", {"per_node_p": True}),
+    ("theta-star", {}),
+)
+"""Plans run once on a tiny map before any timing, so that every kernel a suite can reach
+(best-first with a scalar and an array weight, smoothing, Theta*) is compiled or loaded
+from numba's cache first: ``fast.warm_up()`` alone left the smoothing and Theta* kernels
+to compile inside the first timed IA* and Theta* query (5 s on this machine)."""
+
+
+def _plan_every_kernel() -> None:
+    import numpy as np
+
+    import planner
+
+    occupancy = np.zeros((6, 6), dtype=bool)
+    occupancy[2, 1:5] = True
+    grid = planner.GridMap(occupancy)
+    for algorithm, options in WARM_UP_RUNS:
+        if algorithm not in planner.ALGORITHMS:
+            continue
+        for record in (False, True):
+            planner.plan(grid, (0, 0), (5, 5), algorithm, record=record, **options)
 
 
 def run_variant(

@@ -19,6 +19,7 @@ from iastar.bench import SUITES, BenchConfig, run_bench
 from iastar.bench import movingai as movingai_suite
 from iastar.bench.api import BenchOutcome
 from iastar.bench.compare import by_query
+from iastar.bench.report import load_runs
 from iastar.bench.runner import load_source
 
 RUN_KEYS = {
@@ -47,7 +48,7 @@ def _out(outcome: BenchOutcome) -> Path:
 
 
 def _runs(outcome: BenchOutcome) -> list[dict]:
-    return json.loads((_out(outcome) / "results.json").read_text())["runs"]
+    return load_runs(_out(outcome) / "results.json")
 
 
 def test_paper_group_runs_every_paper_suite(paper_run: BenchOutcome) -> None:
@@ -81,11 +82,26 @@ def test_results_json_keeps_every_run_with_its_provenance(paper_run: BenchOutcom
     data = json.loads((_out(paper_run) / "results.json").read_text())
     assert data["command"] == "pytest paper"
     assert data["machine"]["cpus"] >= 1 and data["machine"]["versions"]["numpy"]
-    runs = data["runs"]
-    assert len(runs) == sum(len(s.execution.records) for s in paper_run.sections)
-    for run in runs:
+    runs = load_runs(_out(paper_run) / "results.json")
+    assert (
+        len(data["runs"]) == len(runs) == sum(len(s.execution.records) for s in paper_run.sections)
+    )
+    records = [r for s in paper_run.sections for r in s.execution.records]
+    for run, record in zip(runs, records, strict=True):
         assert set(run) >= RUN_KEYS
         assert len(run["times_s"]) <= 2
+        # The rows read back as the records they came from (rounded far below any tolerance).
+        assert (run["suite"], run["variant"], tuple(run["start"])) == (
+            record.suite,
+            record.variant,
+            record.start,
+        )
+        assert run["expanded"] == record.expanded and run["turns"] == record.turns
+        assert run["options"] == record.options
+        if record.success:
+            assert run["length_m"] == pytest.approx(record.length_m, abs=1e-8)
+        if record.path is not None:  # paper maps keep their paths (for the overlays)
+            assert run["path"][0] == pytest.approx(list(record.path[0]))
     aco = next(r for r in runs if r["algorithm"] == "aco")
     assert aco["options"]["seed"] == 3  # --seed reaches ACO
     table2 = [r for r in runs if r["suite"] == "paper-table2"]
