@@ -478,3 +478,55 @@ def test_serve_binds_localhost_and_prints_nothing_when_not_blocking() -> None:
         assert "/paths/smoothed" in scene_node_names(session_app.server)
     finally:
         session_app.stop()
+
+
+def test_a_1000_by_1000_map_opens_and_can_be_edited(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    client.set_value(app.gui.random_width, 1000)
+    client.set_value(app.gui.random_height, 1000)
+    client.set_value(app.gui.random_density, 0.2)
+    client.press(app.gui.random)
+    grid = app.session.grid
+    assert grid.shape == (1000, 1000)
+    assert app.wait_rendered(60)
+    # One point per cell, and obstacles too many for boxes are flat tops in one point cloud.
+    assert len(app.scene.handle("/map/cells").points) == 1_000_000
+    obstacles = app.scene.handle("/map/obstacles")
+    count = int(grid.occupancy.sum())
+    assert count > 150_000 and len(obstacles.points) == count
+    client.choose(app.gui.edit_mode, "Erase obstacles")
+    ys, xs = np.nonzero(grid.occupancy)
+    client.click_point(xs[0] + 0.5, ys[0] + 0.5)
+    assert not app.session.grid.occupancy[ys[0], xs[0]]
+    assert app.wait_rendered(60)
+    assert len(app.scene.handle("/map/obstacles").points) == count - 1
+    colors = np.asarray(app.scene.handle("/map/cells").colors)
+    assert tuple(colors[ys[0] * 1000 + xs[0]]) != layers.COLORS["obstacle"]
+
+
+def test_scene_glb_export_loads_back_in_trimesh(app: ViewerApp, client: SyntheticClient) -> None:
+    import io
+
+    import trimesh
+
+    client.press(app.gui.export_glb)
+    (download,) = client.downloads()
+    assert download.filename.endswith(".glb")
+    scene = trimesh.load(io.BytesIO(download.content), file_type="glb")
+    assert len(scene.geometry) >= 3  # obstacles, paths and markers
+
+
+def test_view_command_parses_and_validates_its_flags() -> None:
+    import argparse
+
+    from iastar.cli import build_parser
+    from iastar.commands import view
+
+    args = build_parser().parse_args(["view", "paper-exp1", "--port", "0"])
+    assert (args.map, args.host, args.port, args.func) == ("paper-exp1", "127.0.0.1", 0, view.run)
+    assert build_parser().parse_args(["view"]).map is None
+    with pytest.raises(argparse.ArgumentTypeError, match="70000"):
+        view._port("70000")
+    with pytest.raises(argparse.ArgumentTypeError, match="'http'"):
+        view._port("http")
