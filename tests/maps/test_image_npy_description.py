@@ -48,14 +48,14 @@ def test_image_errors(tmp_path: Path) -> None:
 
 
 def test_written_image_is_black_on_white(tmp_path: Path) -> None:
-    grid = GridMap([[True, False], [False, False]])
+    grid = GridMap(np.array([[True, False], [False, False]]))
     maps.save(grid, tmp_path / "g.png")
     assert iio.imread(tmp_path / "g.png").tolist() == [[255, 255], [0, 255]]
 
 
 # -- npy ---------------------------------------------------------------------------------
 def test_npy_keeps_inflation_and_is_not_flipped(tmp_path: Path) -> None:
-    grid = GridMap([[True, False, False]], inflated=[[False, True, False]])
+    grid = GridMap(np.array([[True, False, False]]), inflated=np.array([[False, True, False]]))
     maps.save(grid, tmp_path / "g.npy")
     assert np.load(tmp_path / "g.npy").tolist() == [[1, 2, 0]]
     assert maps.load(tmp_path / "g.npy") == grid
@@ -150,6 +150,6 @@ def test_yaml_syntax_error_has_a_line() -> None:
 
 
 def test_npy_image_helpers_agree() -> None:
-    grid = GridMap([[True, False]], inflated=[[False, True]])
+    grid = GridMap(np.array([[True, False]]), inflated=np.array([[False, True]]))
     assert npy.to_array(grid).tolist() == [[1, 2]]
     assert image.to_pixels(grid).tolist() == [[0, 255]]  # inflation is not stored in images
