@@ -14,8 +14,9 @@ extension               ``format``      module
 ``.npy``                ``npy``         :mod:`maps.npy`
 ======================  ==============  =========================================
 
-A string that is a built-in name (``maps.library_names()``) and not an
-existing file opens the library map of that name.
+A string that is a built-in name (``maps.library_names()``) opens the library
+map of that name (to open a file of the same name, write ``./name``). Names
+resolve only through the library's index, never to a path outside it.
 """
 
 from __future__ import annotations
@@ -120,12 +121,8 @@ def open_map(
     >>> loaded.name, loaded.default_pair.start
     ('paper-exp1', (1, 1))
     """
-    if (
-        isinstance(path_or_name, str)
-        and library.is_name(path_or_name)
-        and path_or_name in library.library_names()
-        and not Path(path_or_name).exists()
-    ):
+    # A built-in name always means the library map (write ./maze to open a file called maze).
+    if isinstance(path_or_name, str) and path_or_name in library.library_names():
         return _open_library(path_or_name, format=format, **options)
     path = Path(os.fspath(path_or_name)).expanduser()
     if not path.exists() and isinstance(path_or_name, str) and library.is_name(path_or_name):
