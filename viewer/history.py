@@ -166,9 +166,10 @@ class History:
         self._redo.clear()
 
     def _trim(self) -> None:
-        # Count cells over the whole stack; drop the oldest first so the newest edits stay undoable.
+        # Count cells over the whole stack; drop the oldest first. The newest edit is always
+        # kept, even alone over the budget, so the last action can be undone.
         total = sum(edit.cells() for edit in self._undo)
-        while self._undo and (len(self._undo) > self._max_edits or total > self._max_cells):
+        while len(self._undo) > 1 and (
+            len(self._undo) > self._max_edits or total > self._max_cells
+        ):
             total -= self._undo.popleft().cells()
-            if len(self._undo) <= 1:
-                break
