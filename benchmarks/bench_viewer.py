@@ -201,6 +201,7 @@ def bench_playback(size: int, speed: float | None, seconds: float) -> dict[str, 
             "steps_per_s": steps / elapsed,
             "frames_per_s": frames / elapsed,
             "steps": float(steps),
+            "frames": float(frames),
             "seconds": elapsed,
             "timeline": float(session.timeline_length),
         }
@@ -235,14 +236,14 @@ def main() -> None:
         print(f"- {key}: {value:.2f} s")
     print()
     print("## playback (Dijkstra on 200×200, 25 % random; at most 4 s each)")
-    print("| speed (exp/s) | steps/s delivered | frames/s drawn | steps played |")
-    print("|---:|---:|---:|---:|")
+    print("| speed (exp/s) | steps/s delivered | frames/s drawn | steps played | frames |")
+    print("|---:|---:|---:|---:|---:|")
     for speed in (100.0, 1000.0, 10000.0, None):
         row = bench_playback(200, speed, 4.0)
         label = "max" if speed is None else f"{speed:g}"
         print(
             f"| {label} | {row['steps_per_s']:.0f} | {row['frames_per_s']:.1f} | "
-            f"{int(row['steps'])} of {int(row['timeline'])} |"
+            f"{int(row['steps'])} of {int(row['timeline'])} | {int(row['frames'])} |"
         )
 
 

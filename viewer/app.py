@@ -44,8 +44,21 @@ DEFAULT_MAP = "paper-exp1"
 STREAM_HZ = 20.0
 """Most scene updates per second for cursor-only changes (playback, scrubbing)."""
 
-CHANGE_FLAGS = ("map", "markers", "search", "cursor", "compare", "inspect", "options")
-"""The ``Change`` flags the session reports; each names a part of the scene to redraw."""
+CHANGE_FLAGS = (
+    "map",
+    "markers",
+    "search",
+    "cursor",
+    "compare",
+    "inspect",
+    "options",
+    "mode",
+    "history",
+)
+"""The ``Change`` flags the session reports; each names a part of the scene or GUI to redraw."""
+
+STREAMED = frozenset({"cursor", "inspect"})
+"""Changes that only move the timeline: throttled to :data:`STREAM_HZ`."""
 
 _TITLES = {
     "EditRefused": "Edit refused",
@@ -236,10 +249,11 @@ class ViewerApp:
                 self.act(None, lambda: self.session.tick(dt))  # noqa: B023 (called at once)
             with self._lock:
                 parts = self._pending
-                cursor_only = parts <= {"cursor", "inspect"}
-                wait = self._last_cursor_render + period - now
-                if parts and cursor_only and wait > 0:
-                    parts = set()  # throttled: drawn on a later pass
+                # Cursor-only changes (playback, scrubbing) stream at most STREAM_HZ frames a
+                # second; anything else (an edit, a new plan) is drawn at once.
+                next_frame = self._last_cursor_render + period
+                if parts and parts <= STREAMED and time.monotonic() < next_frame - 0.002:
+                    parts = set()  # drawn on a later pass
                 else:
                     self._pending = set()
             if parts:
@@ -251,10 +265,12 @@ class ViewerApp:
                         self._rendered_revision = self.session.revision
                         self._lock.notify_all()
             if self.session.playing or self._pending:
-                elapsed = time.monotonic() - now
-                time.sleep(max(0.0, min(period - elapsed, period)))
+                # Sleep until the next frame slot (frames are timed from their start).
+                delay = self._last_cursor_render + period - time.monotonic()
+                time.sleep(min(max(delay, 0.001), period))
 
     def _render(self, parts: set[str]) -> None:
+        started = time.monotonic()
         revision = self.session.revision
         self._sync.active = True
         try:
@@ -266,7 +282,7 @@ class ViewerApp:
             self._sync.active = False
         with self._lock:
             self._renders += 1
-            self._last_cursor_render = time.monotonic()
+            self._last_cursor_render = started
             self._rendered_revision = max(self._rendered_revision, revision)
             self._lock.notify_all()
 
