@@ -230,22 +230,32 @@ def paper_charts(plan: SuitePlan, records: list[RunRecord], out: Path) -> list[P
                 values[(label, "IA*")] = _paper_measures(paper.TABLE3[qi].iastar)
         written.append(
             measure_bars(
-                records,
+                [r for r in records if r.variant in ("A*", "IA*")],
                 out / "table3_bars.png",
                 "Table 3 / Fig. 16 (paper-exp2): ours and the paper's",
                 measures,
                 values,
             )
         )
+        five = [r for r in records if r.variant in ("Dijkstra", "A*", "Theta*", "ACO", "IA*")]
+        written.append(
+            measure_bars(
+                five,
+                out / "figure20_21_bars.png",
+                "Figures 20-21 in spirit: five algorithms on paper-exp2's groups (ours)",
+                ("time_s", "turns"),
+            )
+        )
         for (_, mi, qi), runs in grouped.items():
             query = queries[(mi, qi)]
+            pair = [r for r in runs.values() if r.variant in ("A*", "IA*")]
             for variant in ("A*", "IA*"):
                 written.append(
                     path_overlay(
                         query.source,
                         query.start,
                         query.goal,
-                        list(runs.values()),
+                        pair,
                         out
                         / f"table3_group{qi + 1}_{'astar' if variant == 'A*' else 'iastar'}.png",
                         f"paper-exp2 {query.label}: grey = {variant}'s closed cells (Fig. 15)",

@@ -31,6 +31,8 @@ IASTAR = Variant("IA*", "ia-star")
 """IA* with the paper's settings: k = 1, D = 0.8 m, P per query."""
 DIJKSTRA = Variant("Dijkstra", "dijkstra")
 """Dijkstra under the paper's traditional corner rule."""
+THETA_STAR = Variant("Theta*", "theta-star")
+"""Theta* (Nash et al. 2007): an any-angle A*, for Figures 20-21's comparison."""
 
 ACO_REPEATS = 3
 """ACO is timed over at most this many runs: one run costs as much as thousands of A* runs."""
@@ -62,9 +64,9 @@ MEASURE_COLUMNS = {
 }
 
 
-def aco_variant(config: BenchConfig) -> Variant:
-    """ACO seeded from ``--seed``, at most :data:`ACO_REPEATS` timed runs."""
-    return Variant("ACO", "aco", (("seed", config.seed),), repeats=ACO_REPEATS)
+def aco_variant(config: BenchConfig, repeats: int = ACO_REPEATS) -> Variant:
+    """ACO seeded from ``--seed``, at most ``repeats`` timed runs (no untimed run when 1)."""
+    return Variant("ACO", "aco", (("seed", config.seed),), repeats=repeats)
 
 
 def _library_query(
@@ -165,6 +167,7 @@ def tabulate_table1(
     )
     claims = _claims_table("table1_claims", "§4.1's claims, recomputed from Table 1", "(Table 1)")
     notes = list(_differences(runs, paper.TABLE1[2], paper.TABLE1[3]))
+    notes.extend(n for n in paper.consistency_notes() if n.startswith("Table 1"))
     ours_time_saving = _time_saving(runs)
     if ours_time_saving is not None:
         notes.append(
@@ -372,12 +375,17 @@ def build_table3(config: BenchConfig) -> SuitePlan:
             "paper-exp2",
             0,
             index,
-            (ASTAR, IASTAR),
+            (ASTAR, IASTAR, DIJKSTRA, THETA_STAR, aco_variant(config, repeats=1)),
             config.repeats_or(TABLE3_REPEATS),
         )
         for index in range(groups)
     )
-    notes = [_map_note("paper-exp2")]
+    notes = [
+        _map_note("paper-exp2"),
+        "Dijkstra, Theta* and ACO also run on the five groups, for the comparison of "
+        "Figures 20-21 (the paper's four other algorithms are not named in its text); ACO is "
+        "timed once per group (one 200-iteration run takes seconds).",
+    ]
     for query, group in zip(queries, paper.TABLE3, strict=False):
         if (query.start, query.goal) != (group.start, group.goal):
             notes.append(
@@ -488,7 +496,7 @@ def tabulate_table3(
         ),
     )
     claims = _claims_table("table3_claims", "The abstract's claims, recomputed", "abstract")
-    notes = list(paper.consistency_notes())
+    notes = [n for n in paper.consistency_notes() if not n.startswith("Table 1")]
     for record in records:
         if record.variant == "IA*" and record.success:
             a = next(
@@ -500,7 +508,52 @@ def tabulate_table3(
                     f"({a.length_m:.2f} m): its weight w = {record.weight:.3f} trades length for "
                     "search effort and its no-corner-cutting rule forbids A*'s shortcuts."
                 )
-    return SuiteOutput(tables=(table, average_table, claims), notes=tuple(notes))
+    others = _figure20_21(plan, records)
+    return SuiteOutput(tables=(table, average_table, claims, others), notes=tuple(notes))
+
+
+FIGURE20_21_VARIANTS = ("Dijkstra", "A*", "Theta*", "ACO", "IA*")
+
+
+def _figure20_21(plan: SuitePlan, records: list[RunRecord]) -> Table:
+    """Time cost and inflection points (turns) of five algorithms per group (Fig. 20-21's idea)."""
+    rows: list[tuple[Value, ...]] = []
+    queries = {(q.map_index, q.query_index): q for q in plan.queries}
+    for (_, map_index, query_index), runs in by_query(records).items():
+        query = queries[(map_index, query_index)]
+        for variant in FIGURE20_21_VARIANTS:
+            record = runs.get(variant)
+            if record is None:
+                continue
+            found = record.success
+            rows.append(
+                (
+                    query.label,
+                    variant,
+                    record.time_s,
+                    record.turns if found else None,
+                    record.length_m if found else None,
+                    record.expanded if variant != "ACO" else None,
+                )
+            )
+    return Table(
+        name="figure20_21",
+        title="Figures 20-21 in spirit: time cost and inflection points of five algorithms",
+        columns=(
+            "group",
+            "algorithm",
+            "time (s)",
+            "inflection points (turns)",
+            "length (m)",
+            "search space (nodes)",
+        ),
+        rows=tuple(rows),
+        notes=(
+            "The paper's Figures 20-21 compare IA* with four unnamed 'advanced heuristic and "
+            "intelligent' algorithms and give no numbers; this table uses the algorithms we have.",
+        ),
+        formats={"time (s)": ".3g"},
+    )
 
 
 # -- Tables 4-6 ------------------------------------------------------------------------------------

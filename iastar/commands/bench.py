@@ -110,6 +110,8 @@ def run(args: argparse.Namespace) -> int:
         charts=not args.no_charts,
     )
     console = Console()
+    if not console.is_terminal:  # piped into a file: do not squeeze the tables into 80 columns
+        console = Console(width=200)
     err = Console(stderr=True)
     command = "iastar " + " ".join(shlex.quote(a) for a in sys.argv[1:]) if sys.argv else ""
     outcome = run_bench(
