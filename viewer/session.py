@@ -113,6 +113,9 @@ MAX_SPEED = 1_000_000.0
 DEFAULT_SPEED = 25.0
 """Playback speed of a new session (expansions per second)."""
 
+FASTEST_PLAY_SECONDS = 2.0
+"""At speed None ("as fast as possible") playback crosses the whole timeline in this time."""
+
 WALK_BUDGET = 50_000
 """Most expansions one action walks the event generator forward (keeps each call bounded)."""
 
@@ -722,7 +725,11 @@ class Session:
 
     @property
     def speed(self) -> float | None:
-        """Playback speed in expansions per second; None means as fast as possible."""
+        """Playback speed in expansions per second; None: as fast as possible.
+
+        "As fast as possible" plays the whole timeline in :data:`FASTEST_PLAY_SECONDS`
+        (at least one step per tick), so it still animates on any map size.
+        """
         return self._speed
 
     @property
@@ -1228,15 +1235,20 @@ class Session:
                 return False
             length = self._timeline.length
             if self._speed is None:
-                target = length
+                # "As fast as possible" still animates: the whole timeline in
+                # FASTEST_PLAY_SECONDS, at least one step per tick, whatever its length.
+                rate = length / FASTEST_PLAY_SECONDS
+                self._play_credit += rate * max(0.0, float(dt))
+                whole = max(1, int(self._play_credit))
             else:
                 self._play_credit += self._speed * max(0.0, float(dt))
                 whole = int(self._play_credit)
-                self._play_credit -= whole
-                target = min(length, self._cursor + whole)
+            self._play_credit = max(0.0, self._play_credit - whole)
+            target = min(length, self._cursor + whole)
             moved = target != self._cursor
             if moved:
-                self._move_cursor(target, walk=self._speed is not None)
+                # Walk the generator only at rates where it keeps up (inspect stays exact).
+                self._move_cursor(target, walk=whole <= WALK_BUDGET)
             if self._cursor >= self._timeline.length:
                 self._playing = False
                 self._changed(cursor=True)

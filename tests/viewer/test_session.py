@@ -283,9 +283,13 @@ def test_playback_advances_by_speed_times_dt(session: Session) -> None:
     assert session.tick(0.03) and session.cursor == 3  # 0.4 + 0.6 = 1 step
     session.pause()
     assert not session.tick(10.0) and session.cursor == 3
-    session.set_speed(None)  # as fast as possible
+    session.set_speed(None)  # as fast as possible: the whole timeline in 2 s
     session.play()
-    assert session.tick(0.001)
+    assert session.tick(0.001) and session.cursor == 4  # at least one step per tick
+    length = session.timeline_length
+    session.tick(0.5)
+    assert session.cursor == 4 + int(length / 2 * 0.5)  # the first tick left no credit
+    assert session.tick(2.0)
     assert session.cursor == session.timeline_length and not session.playing
     session.play()  # at the end, play restarts from 0
     assert session.cursor == 0 and session.playing
