@@ -245,6 +245,15 @@ def save(
         The map cannot be written in that format (e.g. a pair on an obstacle).
     OSError
         The file cannot be written.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> folder = pathlib.Path(tempfile.mkdtemp())
+    >>> save(load("paper-exp1"), folder / "exp1.map")
+    >>> load(folder / "exp1.map") == load("paper-exp1")
+    True
+    >>> import shutil; shutil.rmtree(folder)
     """
     target = Path(os.fspath(path)).expanduser()
     loaded = grid_or_loaded
