@@ -54,7 +54,7 @@ class LoadedMap:
     origin: Point = (0.0, 0.0)
     """World position (metres) of the lower-left corner of cell (0, 0), as ROS's ``origin``."""
     source: str | None = field(default=None)
-    """The file it was read from (``None`` when built in memory)."""
+    """The file read, ``library:<name>`` for a built-in map, ``None`` when built in memory."""
 
     @property
     def default_pair(self) -> StartGoal | None:
