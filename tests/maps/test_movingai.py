@@ -147,3 +147,18 @@ def test_scen_extension_is_pointed_to_load_scenarios(tmp_path: Path) -> None:
     (tmp_path / "a.map.scen").write_text("version 1\n")
     with pytest.raises(MapFormatError, match="load_scenarios"):
         maps.load(tmp_path / "a.map.scen")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", sorted(STATED))
+def test_optimal_lengths_on_every_map(movingai_dir: Path, name: str) -> None:
+    # 40 scenarios per map spread over the buckets, every map (run with --run-slow).
+    grid = maps.load(movingai_dir / f"{name}.map")
+    scenarios = maps.load_scenarios(movingai_dir / f"{name}.map.scen", grid=grid)
+    sample = scenarios[:: max(1, len(scenarios) // 40)][:40]
+    graph = fast_no_corner_cutting_graph(grid.occupancy)
+    sources = [s.start[1] * grid.width + s.start[0] for s in sample]
+    costs = scipy.sparse.csgraph.dijkstra(graph, directed=False, indices=sources)
+    for row, scenario in zip(costs, sample, strict=True):
+        got = row[scenario.goal[1] * grid.width + scenario.goal[0]]
+        assert math.isclose(got, scenario.optimal_length, abs_tol=TOLERANCE), scenario
