@@ -670,13 +670,19 @@ class Session:
 
     @property
     def safety_distance(self) -> float | None:
-        """The D the plan uses, in metres (the derived 0.8·res when D is None); None if unused."""
+        """The D the plan smooths with, in metres (D=None resolved by the planner's rule).
+
+        None when the algorithm does not smooth, or smoothing is off.
+        """
         with self._lock:
             options = self.options
-            if "D" not in options:
+            if "D" not in options or not options.get("smoothing", False):
                 return None
-            value = options["D"]
-            return 0.8 * self.grid.resolution if value is None else float(value)
+            return float(
+                planner.smoothing.resolve_safety_distance(
+                    self.grid, options.get("k", 1.0), options["D"]
+                )
+            )
 
     @property
     def result(self) -> PlanResult:

@@ -701,3 +701,12 @@ def test_aco_steps_are_its_iterations_with_the_best_tour_so_far() -> None:
         assert session.frame().ant_best_path == iterations[2].best_path
     finally:
         session.close()
+
+
+def test_safety_distance_is_the_planners_d_and_none_without_smoothing(session: Session) -> None:
+    assert session.safety_distance == pytest.approx(0.8)  # D=None: 0.8 × res
+    session.set_option("smoothing", False)
+    assert session.safety_distance is None
+    assert session.timeline_length == session.search_steps  # no smoothing steps either
+    session.set_algorithm("theta-star")
+    assert session.safety_distance is None
