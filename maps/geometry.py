@@ -17,6 +17,11 @@ Float arithmetic is exact for coordinates that are short binary fractions
 (0.25, 10.5, …); for others a contact can be decided to within rounding.
 Only cells on the map are returned; obstacles may extend beyond it.
 
+References
+----------
+Processes 2024, 12(5), 855, §2.1, Fig. 3 (obstacle expansion). DOI: 10.3390/pr12050855.
+C. Ericson, *Real-Time Collision Detection*, 2005, ch. 5 (basic primitive tests).
+
 Examples
 --------
 >>> mask = rasterize_segment((1.0, 1.0), (2.0, 1.0), (3, 4), 1.0)

@@ -8,6 +8,11 @@ costmap_2d's inflation layer uses (cell-centre distances). The distances come
 from SciPy's exact Euclidean distance transform. The marked cells go into
 ``GridMap.inflated``, not into the occupancy, so the planner avoids them while
 a viewer can draw them apart from the real obstacles.
+
+References
+----------
+ROS costmap_2d inflation layer: http://wiki.ros.org/costmap_2d#Inflation.
+``scipy.ndimage.distance_transform_edt`` (exact Euclidean distance transform).
 """
 
 from __future__ import annotations

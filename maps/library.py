@@ -9,6 +9,11 @@ name can reach a path outside it (``"../x"``, ``"/etc/passwd"`` are not names).
 The paper (Processes 2024, 12(5), 855) does not publish its maps; the
 ``paper-*`` maps are ours, built in the spirit of its figures, and each
 description says how.
+
+References
+----------
+Processes 2024, 12(5), 855, §4.1-4.2, Fig. 12, 14-15, 17-19, Tables 1 and 3-6.
+DOI: 10.3390/pr12050855
 """
 
 from __future__ import annotations

@@ -34,6 +34,12 @@ is an obstacle; unknown is an obstacle unless ``unknown_as_free=True``.
 Writing gives what ``map_saver`` writes in trinary mode: an 8-bit PGM (P5)
 with free 254, occupied 0, and a YAML with ``negate: 0``,
 ``occupied_thresh: 0.65``, ``free_thresh: 0.25`` (nav2's defaults).
+
+References
+----------
+http://wiki.ros.org/map_server (YAML format); ros-planning/navigation
+``map_server/src/image_loader.cpp``; ros-navigation/navigation2
+``nav2_map_server/src/map_io.cpp`` (``loadMapYaml``, ``loadMapFromFile``, ``tryWriteMapToFile``).
 """
 
 from __future__ import annotations

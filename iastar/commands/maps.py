@@ -6,6 +6,7 @@ import argparse
 import json
 import re
 import sys
+from pathlib import Path
 from typing import Any
 
 DESCRIPTION = """\
@@ -182,7 +183,7 @@ def _generate(args: argparse.Namespace) -> int:
         + (f", {settings}" if settings else "")
         + ")"
     )
-    name = args.output.rsplit("/", 1)[-1].split(".")[0] or args.kind
+    name = Path(args.output).name.split(".")[0] or args.kind
     maps.save(LoadedMap(grid, name, description, pairs), args.output, format=args.format)
     print(
         f"wrote {args.output}: {grid.width} × {grid.height}, {int(grid.occupancy.sum())} obstacles"
