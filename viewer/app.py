@@ -276,8 +276,9 @@ class ViewerApp:
         try:
             # Hold the session's lock so the scene and GUI show one consistent state.
             with self.session.lock, self.server.atomic():
-                self.scene.render(parts)
-                self.gui.sync(parts)
+                frame = self.session.frame()  # computed once: O(cells) on big maps
+                self.scene.render(parts, frame)
+                self.gui.sync(parts, frame)
         finally:
             self._sync.active = False
         with self._lock:

@@ -23,11 +23,12 @@ from typing import TYPE_CHECKING, Any
 import viser
 
 import viewer.exports as exports
+from viewer.session import MAX_BRUSH
 
 if TYPE_CHECKING:
     from planner.params import ParamInfo
     from viewer.app import ViewerApp
-    from viewer.session import Session
+    from viewer.session import Frame, Session
 
 EDIT_MODE_LABELS: dict[str, str] = {
     "inspect": "Inspect",
@@ -127,7 +128,7 @@ class GuiPanel:
                 lambda e: act(e.client, lambda: s.set_edit_mode(EDIT_MODE_BY_LABEL[e.target.value]))
             )
             self.mode_text = gui.add_markdown(_mode_text(s))
-            self.brush = gui.add_slider("Brush size", 1, 25, 1, s.brush)
+            self.brush = gui.add_slider("Brush size", 1, MAX_BRUSH, 1, s.brush)
             self.brush.on_update(lambda e: act(e.client, lambda: s.set_brush(int(e.target.value))))
 
         with gui.add_folder("Planner"):
@@ -277,7 +278,7 @@ class GuiPanel:
 
     # -- keeping the controls in step with the session ------------------------------------------
 
-    def sync(self, parts: set[str]) -> None:
+    def sync(self, parts: set[str], frame: Frame | None = None) -> None:
         """Copy the session's state into the controls (called on the render thread).
 
         The app marks this as synchronisation, so the callbacks these assignments
@@ -311,7 +312,7 @@ class GuiPanel:
             if self.timeline.max != length:
                 self.timeline.max = length
             _set(self.timeline, min(s.cursor, length))
-            self.progress.content = _progress_text(s)
+            self.progress.content = _progress_text(s, frame)
             self.rate_text.content = _rate_text(s)
             self.inspect_text.content = _inspect_text(s)
             self.measures_text.content = _measures_text(s)
@@ -433,8 +434,8 @@ def _rate_text(session: Session) -> str:
     return " · ".join(parts) if parts else "P and w do not apply to this algorithm"
 
 
-def _progress_text(session: Session) -> str:
-    frame = session.frame()
+def _progress_text(session: Session, frame: Frame | None = None) -> str:
+    frame = session.frame() if frame is None else frame
     return f"**{frame.progress}**" + (" · playing" if session.playing else "")
 
 

@@ -51,7 +51,7 @@ from viewer import layers
 
 if TYPE_CHECKING:
     from viewer.app import ViewerApp
-    from viewer.session import Session
+    from viewer.session import Frame, Session
 
 
 BATCHED_OBSTACLE_LIMIT = 150_000
@@ -98,9 +98,10 @@ class SceneView:
 
     # -- public API --------------------------------------------------------------------------------
 
-    def render(self, parts: set[str]) -> None:
+    def render(self, parts: set[str], frame: Frame | None = None) -> None:
         """Redraw ``parts`` (names of ``Change`` flags: "map", "markers", "search", "cursor", ...).
 
+        ``frame`` is the session's frame at the cursor (computed here if not given).
         Must run inside ``server.atomic()`` (the app's render thread does that).
         """
         with self._lock:
@@ -110,7 +111,7 @@ class SceneView:
             if parts & {"map", "markers"}:
                 self._draw_markers()
             if parts & {"map", "search", "cursor", "options", "compare", "inspect"}:
-                self._draw_search()
+                self._draw_search(self._session.frame() if frame is None else frame)
             if parts & {"map", "search", "compare", "options"}:
                 self._draw_compare()
             if parts & {"map", "search", "cursor", "inspect"}:
@@ -332,11 +333,10 @@ class SceneView:
 
     # -- search ------------------------------------------------------------------------------------
 
-    def _draw_search(self) -> None:
+    def _draw_search(self, frame: Frame) -> None:
         session = self._session
         grid = session.grid
         res = float(grid.resolution)
-        frame = session.frame()
         record = session.result.record if self.color_mode != "state" else None
         colors = layers.search_colors(grid, frame, record, self.color_mode)
         cells = self._handles.get("/map/cells")
