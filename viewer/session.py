@@ -568,6 +568,7 @@ class Session:
         self._stroke: Document | None = None
         self._stroke_cells = 0
         self._worker = _SmoothingWorker(self._deliver_smoothing)
+        self._frame_cache: tuple[tuple[int, int, int], _Timeline, Frame] | None = None
         if grid is not None:
             loaded = maps.LoadedMap(grid, "custom", "a grid given in memory")
         else:
@@ -1347,7 +1348,7 @@ class Session:
     def frame(self) -> Frame:
         """The state at the cursor: OPEN/CLOSED masks, current node, counts, smoothing, paths."""
         with self._lock:
-            return _build_frame(self._timeline, self._cursor)
+            return self._frame_of(self._cursor)
 
     def frame_at(self, t: int) -> Frame:
         """The state at timeline position ``t`` without moving the cursor."""
@@ -1356,7 +1357,18 @@ class Session:
                 raise InvalidAction(
                     f"Timeline position {t!r} is out of range; pick 0..{self._timeline.length}."
                 )
-            return _build_frame(self._timeline, t)
+            return self._frame_of(t)
+
+    def _frame_of(self, t: int) -> Frame:
+        # The scene and the GUI both ask for the frame after each change: build it once.
+        # Its arrays are read-only, so sharing one Frame between callers is safe.
+        key = (id(self._timeline), t, self._timeline.length)
+        cached = self._frame_cache
+        if cached is not None and cached[0] == key and cached[1] is self._timeline:
+            return cached[2]
+        frame = _build_frame(self._timeline, t)
+        self._frame_cache = (key, self._timeline, frame)
+        return frame
 
     # -- internals ------------------------------------------------------------------------
     def _params(self, algorithm: str | None = None) -> tuple[ParamInfo, ...]:
@@ -1564,6 +1576,13 @@ class Session:
 
 
 def _build_frame(timeline: _Timeline, cursor: int) -> Frame:
+    frame = _assemble_frame(timeline, cursor)
+    for array in (frame.open_mask, frame.closed_mask, frame.path):
+        array.setflags(write=False)
+    return frame
+
+
+def _assemble_frame(timeline: _Timeline, cursor: int) -> Frame:
     result = timeline.result
     record = timeline.record
     T = timeline.search_steps
@@ -1588,7 +1607,9 @@ def _build_frame(timeline: _Timeline, cursor: int) -> Frame:
             generated=0,
             status=result.status if cursor >= T else None,
             raw_path=result.raw_path if cursor >= T else (),
-            path=result.path if cursor >= length else _empty_path(),
+            path=np.array(result.path, dtype=np.float64).reshape(-1, 2)
+            if cursor >= length
+            else _empty_path(),
             ant_best_path=best,
             **_smoothing_fields(timeline, cursor),
         )
@@ -1614,7 +1635,7 @@ def _build_frame(timeline: _Timeline, cursor: int) -> Frame:
         generated=open_size + closed,
         status=result.status if cursor >= T else None,
         raw_path=result.raw_path if cursor >= T else (),
-        path=np.asarray(result.path, dtype=np.float64).reshape(-1, 2)
+        path=np.array(result.path, dtype=np.float64).reshape(-1, 2)
         if cursor >= length
         else _empty_path(),
         **_smoothing_fields(timeline, cursor),

@@ -710,3 +710,14 @@ def test_safety_distance_is_the_planners_d_and_none_without_smoothing(session: S
     assert session.timeline_length == session.search_steps  # no smoothing steps either
     session.set_algorithm("theta-star")
     assert session.safety_distance is None
+
+
+def test_frames_are_shared_read_only_and_rebuilt_when_the_cursor_moves(session: Session) -> None:
+    first = session.frame()
+    assert session.frame() is first  # the scene and the GUI share one build
+    with pytest.raises(ValueError, match="read-only"):
+        first.open_mask[0, 0] = True
+    with pytest.raises(ValueError, match="read-only"):
+        first.path[0, 0] = 0.0
+    session.step(-1)
+    assert session.frame() is not first and session.frame().cursor == first.cursor - 1
