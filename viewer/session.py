@@ -569,6 +569,7 @@ class Session:
         self._stroke_cells = 0
         self._worker = _SmoothingWorker(self._deliver_smoothing)
         self._frame_cache: tuple[tuple[int, int, int], _Timeline, Frame] | None = None
+        self._inspect_cache: tuple[tuple[int, int, Cell], _Timeline, CellInfo] | None = None
         if grid is not None:
             loaded = maps.LoadedMap(grid, "custom", "a grid given in memory")
         else:
@@ -743,9 +744,16 @@ class Session:
     def inspected(self) -> CellInfo | None:
         """The inspected cell's info as of the cursor, or None."""
         with self._lock:
-            if self._inspected_cell is None:
+            cell = self._inspected_cell
+            if cell is None:
                 return None
-            return self._cell_info(self._inspected_cell)
+            key = (id(self._timeline), self._cursor, cell)
+            cached = self._inspect_cache
+            if cached is not None and cached[0] == key and cached[1] is self._timeline:
+                return cached[2]
+            info = self._cell_info(cell)
+            self._inspect_cache = (key, self._timeline, info)
+            return info
 
     @property
     def revision(self) -> int:

@@ -721,3 +721,39 @@ def test_frames_are_shared_read_only_and_rebuilt_when_the_cursor_moves(session: 
         first.path[0, 0] = 0.0
     session.step(-1)
     assert session.frame() is not first and session.frame().cursor == first.cursor - 1
+
+
+LOCKED_CALLS: list[tuple[str, Any]] = [
+    ("load_map", lambda s: s.load_map("paper-exp1")),
+    ("paint", lambda s: s.paint([(8, 8)], True)),
+    ("click_cell", lambda s: s.click_cell((3, 3))),
+    ("set_start", lambda s: s.set_start((2, 2))),
+    ("set_option", lambda s: s.set_option("k", 2.0)),
+    ("set_algorithm", lambda s: s.set_algorithm("astar")),
+    ("set_compare", lambda s: s.set_compare(True)),
+    ("step", lambda s: s.step(-1)),
+    ("seek", lambda s: s.seek(0)),
+    ("play", lambda s: s.play()),
+    ("set_speed", lambda s: s.set_speed(3.0)),
+    ("inspect", lambda s: s.inspect((1, 1))),
+    ("frame", lambda s: s.frame()),
+    ("options", lambda s: s.options),
+    ("export_map", lambda s: s.export_map("txt")),
+    ("clear_obstacles", lambda s: s.clear_obstacles()),
+]
+
+
+@pytest.mark.parametrize(("name", "call"), LOCKED_CALLS, ids=[c[0] for c in LOCKED_CALLS])
+def test_actions_wait_for_the_session_lock(session: Session, name: str, call: Any) -> None:
+    done = threading.Event()
+
+    def act() -> None:
+        call(session)
+        done.set()
+
+    with session.lock:
+        worker = threading.Thread(target=act)
+        worker.start()
+        assert not done.wait(0.05), f"{name} ran while another thread held the lock"
+    worker.join(timeout=10)
+    assert done.is_set()
