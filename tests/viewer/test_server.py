@@ -371,6 +371,23 @@ def test_a_burst_of_clicks_from_several_tabs_is_serialised(app: ViewerApp) -> No
     assert app.session.result.raw_path == planner.plan(grid, START, GOAL, "ia-star").raw_path
     assert app.wait_rendered()
     assert len(app.scene.handle("/map/obstacles").batched_positions) == int(grid.occupancy.sum())
+    # A burst of refused clicks (obstacles on S) from every tab: each tab is told, nothing changes.
+    revision, before = app.session.revision, app.session.grid
+
+    def refused(index: int) -> None:
+        for _ in range(3):
+            clients[index].click_point(START[0] + 0.5, START[1] + 0.5)
+
+    threads = [threading.Thread(target=refused, args=(i,)) for i in range(3)]
+    for thread in threads:
+        thread.start()
+    for thread in threads:
+        thread.join(30)
+    assert app.session.grid is before and app.session.revision == revision
+    for tab in clients:
+        notes = tab.notifications()
+        assert [n.title for n in notes] == ["Edit refused"] * 3
+        assert all("start S" in n.body for n in notes)
     # Twenty-one single clicks are twenty-one undo steps.
     for _ in range(21):
         app.session.undo()
@@ -492,6 +509,7 @@ def test_a_1000_by_1000_map_opens_and_can_be_edited(
     assert app.wait_rendered(60)
     # One point per cell, and obstacles too many for boxes are flat tops in one point cloud.
     assert len(app.scene.handle("/map/cells").points) == 1_000_000
+    assert len(scene_node_names(app.server)) < 60  # no node per cell
     obstacles = app.scene.handle("/map/obstacles")
     count = int(grid.occupancy.sum())
     assert count > 150_000 and len(obstacles.points) == count
