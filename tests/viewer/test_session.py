@@ -10,6 +10,7 @@ from __future__ import annotations
 import subprocess
 import sys
 import threading
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -111,8 +112,10 @@ def wall_grid() -> GridMap:
 
 
 @pytest.fixture
-def session() -> Session:
-    return Session(grid=wall_grid(), start=(1, 1), goal=(10, 8))
+def session() -> Iterator[Session]:
+    session = Session(grid=wall_grid(), start=(1, 1), goal=(10, 8))
+    yield session
+    session.close()
 
 
 # -- opening --------------------------------------------------------------------------
@@ -500,16 +503,22 @@ def test_d_just_above_r_is_accepted_and_replans(session: Session) -> None:
 
 def test_every_algorithm_plans_and_frames() -> None:
     session = Session()
-    for name in planner.ALGORITHMS:
-        session.set_algorithm(name)
-        assert session.result.algorithm == name
-        assert session.result.success, name
-        frame = session.frame()
-        assert frame.phase == "done"
-        session.reset()
-        assert session.frame().expanded == 0
-        session.step()
-        session.run_to_end()
+    try:
+        for name in planner.ALGORITHMS:
+            session.set_algorithm(name)
+            assert session.result.algorithm == name
+            assert session.result.success, name
+            frame = session.frame()
+            assert frame.phase == "done"
+            np.testing.assert_array_equal(frame.path, session.result.path)
+            session.reset()
+            assert session.frame().expanded == 0
+            session.step()
+            assert session.cursor == 1
+            session.run_to_end()
+            assert session.cursor == session.timeline_length
+    finally:
+        session.close()
 
 
 # -- notifications and threads ----------------------------------------------------------
@@ -598,12 +607,13 @@ def test_compare_runs_traditional_a_star_and_follows_edits(session: Session) -> 
     assert session.compare_result is None
 
 
-def test_a_1000_by_1000_map_opens_edits_and_scrubs() -> None:
+def test_a_1000_by_1000_map_opens_edits_and_scrubs(request: pytest.FixtureRequest) -> None:
     rng = np.random.default_rng(7)
     occupancy = rng.random((1000, 1000)) < 0.2
     occupancy[0:3, 0:3] = False
     occupancy[-3:, -3:] = False
     session = Session(grid=GridMap(occupancy), start=(0, 0), goal=(999, 999))
+    request.addfinalizer(session.close)
     assert session.result.success
     T = session.search_steps
     session.seek(T // 2)
