@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import os
 import shutil
+import sys
 import threading
 import time
 from collections.abc import Iterator
@@ -165,3 +166,19 @@ def test_page_loads_step_and_click_reach_the_server(browser: Any) -> None:
     finally:
         page.close()
         app.stop()
+
+
+def test_the_browser_test_is_required_in_ci(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delenv("CI", raising=False)
+    monkeypatch.delenv("IASTAR_REQUIRE_BROWSER", raising=False)
+    assert not _required()
+    monkeypatch.setenv("CI", "true")
+    assert _required()
+    monkeypatch.delenv("CI")
+    monkeypatch.setenv("IASTAR_REQUIRE_BROWSER", "1")
+    assert _required()
+    monkeypatch.setattr(sys.modules[__name__], "CHROMIUM", "/nonexistent/chromium")
+    assert _browser_missing() in (
+        "no chromium at /nonexistent/chromium",
+        "the playwright package is not installed",
+    )

@@ -548,3 +548,47 @@ def test_view_command_parses_and_validates_its_flags() -> None:
         view._port("70000")
     with pytest.raises(argparse.ArgumentTypeError, match="'http'"):
         view._port("http")
+
+
+def test_random_click_sequences_leave_the_grid_and_scene_an_oracle_predicts(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    from hypothesis import given, settings
+    from hypothesis import strategies as st
+
+    cells = st.tuples(st.integers(0, WIDTH - 1), st.integers(0, HEIGHT - 1))
+    actions = st.lists(
+        st.tuples(st.sampled_from(["Add obstacles", "Erase obstacles"]), cells, st.integers(1, 3)),
+        min_size=1,
+        max_size=8,
+    )
+
+    @settings(max_examples=15, deadline=None)
+    @given(actions)
+    def run(sequence: list[tuple[str, tuple[int, int], int]]) -> None:
+        client.press(app.gui.clear)
+        oracle = np.zeros((HEIGHT, WIDTH), dtype=bool)
+        for mode, (x, y), brush in sequence:
+            client.choose(app.gui.edit_mode, mode)
+            client.set_value(app.gui.brush, brush)
+            low, high = (brush - 1) // 2, brush // 2
+            square = [
+                (cx, cy)
+                for cy in range(y - low, y + high + 1)
+                for cx in range(x - low, x + high + 1)
+                if 0 <= cx < WIDTH and 0 <= cy < HEIGHT
+            ]
+            blocked = mode == "Add obstacles"
+            # The session refuses a stroke that would bury S or G; otherwise it paints the square.
+            if not (blocked and (START in square or GOAL in square)):
+                for cx, cy in square:
+                    oracle[cy, cx] = blocked
+            client.click_point(x + 0.5, y + 0.5)
+        assert np.array_equal(app.session.grid.occupancy, oracle)
+        assert app.wait_rendered()
+        drawn = _count_color(_cloud_colors(app), "obstacle")
+        assert drawn == int(oracle.sum())
+        boxes = app.scene.handle("/map/obstacles")
+        assert (0 if boxes is None else len(boxes.batched_positions)) == int(oracle.sum())
+
+    run()
