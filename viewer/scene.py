@@ -85,7 +85,6 @@ class SceneView:
         self._lock = threading.RLock()
         self._shape: tuple[int, int] | None = None
         self._resolution = 1.0
-        self._cell_points: Any = None
         self._handles: dict[str, Any] = {}
         self.color_mode = "state"
         """How the search layer is coloured: ``"state"``, ``"order"``, ``"g"`` or ``"f"``."""
@@ -456,18 +455,21 @@ class SceneView:
     def _bind_pointer(self) -> None:
         @self._scene.on_click()
         def _(event: viser.SceneClickEvent) -> None:
-            cell = self.cell_at_ray(event.ray_origin, event.ray_direction)
-            if cell is not None:
-                self._app.act(event.client, lambda: self._session.click_cell(cell))
+            self._app.act(event.client, lambda: self._click(event))
 
         @self._scene.on_rect_select(modifier="shift")
         def _(event: viser.SceneRectSelectEvent) -> None:
-            cells = self.cells_in_rect(event.client, event.screen_min, event.screen_max)
-            self._app.act(event.client, lambda: self._paint_rect(cells))
+            self._app.act(event.client, lambda: self._paint_rect(event))
 
-    def _paint_rect(self, cells: list[tuple[int, int]]) -> None:
+    def _click(self, event: viser.SceneClickEvent) -> None:
+        cell = self.cell_at_ray(event.ray_origin, event.ray_direction)
+        if cell is not None:  # a click beside the map does nothing
+            self._session.click_cell(cell)
+
+    def _paint_rect(self, event: viser.SceneRectSelectEvent) -> None:
         from viewer.errors import InvalidAction
 
+        cells = self.cells_in_rect(event.client, event.screen_min, event.screen_max)
         mode = self._session.edit_mode
         if mode not in ("add", "erase"):
             raise InvalidAction(
