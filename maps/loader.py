@@ -221,6 +221,7 @@ def save(
     path: str | os.PathLike[str],
     *,
     format: str | None = None,
+    include_inflation: bool = False,
     **options: Any,
 ) -> None:
     """Write a map; ``load(path)`` then gives back the same cells (and resolution, where kept).
@@ -234,6 +235,10 @@ def save(
         The file to write. For ``ros`` the image goes beside it (same stem, ``.pgm``).
     format : str, optional
         One of :data:`FORMATS`; by default from the extension (``.yaml`` → ``ros``).
+    include_inflation : bool, optional
+        Write inflated cells as obstacles (a map for a robot of that size). By
+        default only ``.npy`` keeps inflation; other formats drop it and keep
+        the real obstacles, so re-inflating after a load gives the same grid.
     **options
         Passed to the format's writer.
 
@@ -261,6 +266,11 @@ def save(
         loaded = LoadedMap(loaded, target.stem)
     if not isinstance(loaded, LoadedMap):
         raise TypeError(f"save() takes a GridMap or LoadedMap; got {type(grid_or_loaded)!r}")
+    if include_inflation and loaded.grid.inflated is not None:
+        baked = GridMap(loaded.grid.blocked, loaded.grid.resolution)
+        loaded = LoadedMap(
+            baked, loaded.name, loaded.description, loaded.pairs, loaded.origin, loaded.source
+        )
     kind = _format_for_write(target, format)
     module = importlib.import_module(_MODULES[kind])
     module.write(loaded, target, **options)

@@ -81,6 +81,13 @@ def register(subparsers: Any) -> None:
     convert.add_argument(
         "--unknown-as-free", action="store_true", help="ROS maps: unknown cells are free"
     )
+    convert.add_argument(
+        "--inflate",
+        type=float,
+        default=None,
+        metavar="M",
+        help="inflate by a robot radius in metres and write the inflated cells as obstacles",
+    )
     parser.set_defaults(func=run)
 
 
@@ -191,8 +198,16 @@ def _generate(args: argparse.Namespace) -> int:
     return 0
 
 
+def _free_after_inflation(loaded: Any, pair: Any, radius: float) -> bool:
+    import maps
+
+    grid = maps.inflate(loaded.grid, radius)
+    return bool(grid.is_free(pair.start) and grid.is_free(pair.goal))
+
+
 def _convert(args: argparse.Namespace) -> int:
     import maps
+    from maps.model import LoadedMap
 
     options: dict[str, Any] = {}
     if args.resolution is not None:
@@ -205,7 +220,16 @@ def _convert(args: argparse.Namespace) -> int:
         loaded = maps.open_map(args.source, format=args.from_format, **options)
     except TypeError as error:  # an option the source format does not take
         raise ValueError(f"{args.source}: {error}") from None
-    maps.save(loaded, args.target, format=args.to_format)
+    if args.inflate is not None:
+        loaded = LoadedMap(
+            maps.inflate(loaded.grid, args.inflate),
+            loaded.name,
+            loaded.description,
+            tuple(p for p in loaded.pairs if _free_after_inflation(loaded, p, args.inflate)),
+            loaded.origin,
+            loaded.source,
+        )
+    maps.save(loaded, args.target, format=args.to_format, include_inflation=True)
     grid = loaded.grid
     print(f"wrote {args.target}: {grid.width} × {grid.height} from {loaded.source}")
     return 0

@@ -126,3 +126,10 @@ def test_bad_input_is_one_line_and_exit_2(
     assert cli.main(argv) == 2
     err = capsys.readouterr().err
     assert err.startswith("iastar maps: error: ") and err.count("\n") == 1
+
+
+def test_convert_with_inflation_writes_inflated_cells_as_obstacles(tmp_path: Path) -> None:
+    target = tmp_path / "robot.map"
+    assert cli.main(["maps", "convert", "paper-exp1", str(target), "--inflate", "1"]) == 0
+    expected = maps.inflate(maps.load("paper-exp1"), 1.0)
+    assert maps.load(target).occupancy.tolist() == expected.blocked.tolist()

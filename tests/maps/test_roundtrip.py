@@ -73,3 +73,12 @@ def test_ros_round_trip_keeps_origin(tmp_path: Path) -> None:
     maps.save(LoadedMap(grid, "m", origin=(-12.35, 7.1)), tmp_path / "m.yaml")
     back = maps.open_map(tmp_path / "m.yaml")
     assert back.grid == grid and back.origin == (-12.35, 7.1)
+
+
+def test_inflation_is_dropped_unless_included(tmp_path: Path) -> None:
+    grid = maps.inflate(maps.load("paper-exp1"), 1.0)
+    assert grid.inflated is not None
+    maps.save(grid, tmp_path / "plain.txt")
+    assert maps.load(tmp_path / "plain.txt") == GridMap(grid.occupancy)
+    maps.save(grid, tmp_path / "baked.txt", include_inflation=True)
+    assert maps.load(tmp_path / "baked.txt") == GridMap(grid.blocked)
