@@ -28,7 +28,6 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Iterable
 from typing import Any
 
 import numpy as np
@@ -300,8 +299,3 @@ def pick_start_goal(
     goal_index = int(far[int(rng.integers(far.size))]) if far.size else int(np.argmax(distance))
     goal = (int(xs[goal_index]), int(ys[goal_index]))
     return StartGoal(f"seed{seed}", start, goal)
-
-
-def free_cells(grid: GridMap, cells: Iterable[Cell]) -> bool:
-    """Whether every cell of ``cells`` is on the map and free."""
-    return all(grid.is_free(cell) for cell in cells)

@@ -9,7 +9,6 @@ defaults are generous (64 MiB, 16 Mi cells: a 4096 × 4096 map).
 
 from __future__ import annotations
 
-import os
 from pathlib import Path
 
 from maps.errors import MapFormatError
@@ -89,18 +88,6 @@ def read_text(path: Path, max_bytes: int = DEFAULT_MAX_BYTES) -> str:
     return decode_text(path, read_bytes(path, max_bytes))
 
 
-def split_lines(text: str) -> list[str]:
-    """Split on LF, CRLF or CR; a missing final newline is fine, a final empty line is dropped.
-
-    Unlike ``str.splitlines`` this never splits on form feeds or Unicode line
-    separators, so line numbers in errors match what an editor shows.
-    """
-    lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
-    if lines and lines[-1] == "":
-        lines.pop()
-    return lines
-
-
 def check_cell_count(
     path: Path | None,
     width: int,
@@ -127,8 +114,3 @@ def check_cell_count(
             expected=f"at most {max_cells} cells (max_cells)",
             hint="Pass a larger max_cells= if the file is trusted",
         )
-
-
-def as_path(value: str | os.PathLike[str]) -> Path:
-    """``value`` as a :class:`~pathlib.Path` (``~`` expanded)."""
-    return Path(value).expanduser()
