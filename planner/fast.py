@@ -186,18 +186,12 @@ def _record(
     order: npt.NDArray[np.int32],
 ) -> SearchRecord:
     height, width = shape
-    parent_xy = np.full((height, width, 2), -1, dtype=np.int32)
-    has_parent = parent >= 0
-    parent_xy.reshape(-1, 2)[has_parent, 0] = parent[has_parent] % width
-    parent_xy.reshape(-1, 2)[has_parent, 1] = parent[has_parent] // width
-    order_xy = np.empty((order.shape[0], 2), dtype=np.int32)
-    order_xy[:, 0] = order % width
-    order_xy[:, 1] = order // width
+    parent_xy, order_xy = _k.cells_xy(parent, order, width)
     return SearchRecord(
         g=g.reshape(shape),
         h=h.reshape(shape),
         f=f.reshape(shape),
-        parent=parent_xy,
+        parent=parent_xy.reshape(height, width, 2),
         expansion_index=index.reshape(shape),
         state=state.reshape(shape),
         expansion_order=order_xy,

@@ -39,6 +39,15 @@ SQRT2 = math.sqrt(2.0)
 MOVE_DX = np.array([-1, 0, 1, 1, 1, 0, -1, -1], dtype=np.int64)
 MOVE_DY = np.array([1, 1, 1, 0, -1, -1, -1, 0], dtype=np.int64)
 
+# For each 8-bit set of moves (bit k = move k of MOVE_DX/MOVE_DY), how many
+# there are and which, in increasing k: the loop over a cell's children walks
+# this list instead of testing all eight.
+MOVE_COUNT = np.array([bin(m).count("1") for m in range(256)], dtype=np.int64)
+MOVE_LIST = np.array(
+    [[k for k in range(8) if m >> k & 1] + [0] * (8 - bin(m).count("1")) for m in range(256)],
+    dtype=np.int64,
+)
+
 # Heuristic codes; planner.fast maps the names to these.
 H_ZERO = 0
 H_EUCLIDEAN = 1
@@ -83,55 +92,106 @@ def heuristic_m(code: int, x: int, y: int, gx: int, gy: int, res: float) -> floa
     return 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _before(f1: float, g1: float, s1: int, f2: float, g2: float, s2: int) -> bool:
     """Whether key ``(f1, -g1, s1)`` sorts before ``(f2, -g2, s2)`` (ALGORITHM.md §2)."""
     if f1 != f2:
         return f1 < f2
     if g1 != g2:
-        return g1 > g2
-    return s1 < s2
+        return g1 > g2  # ties in f: the larger g first
+    return s1 < s2  # then the earlier push
+
+
+# The heap is four parallel arrays (f, g, seq, node). Keys are unique (seq),
+# so any correct binary heap pops the same order as Python's heapq. The sifts
+# move a hole instead of swapping entries.
 
 
 @njit(cache=True)
-def _sift_up(hf: np.ndarray, hg: np.ndarray, hs: np.ndarray, hn: np.ndarray, pos: int) -> None:
-    f, g, s, n = hf[pos], hg[pos], hs[pos], hn[pos]
+def _sift_up(
+    hf: np.ndarray, hg: np.ndarray, hs: np.ndarray, hn: np.ndarray, hpos: np.ndarray, pos: int
+) -> None:
+    """Move entry ``pos`` up to its place; ``hpos`` follows every entry that moves."""
+    f = hf[pos]
+    g = hg[pos]
+    s = hs[pos]
+    node = hn[pos]
     while pos > 0:
         up = (pos - 1) >> 1
-        if _before(f, g, s, hf[up], hg[up], hs[up]):
-            hf[pos], hg[pos], hs[pos], hn[pos] = hf[up], hg[up], hs[up], hn[up]
-            pos = up
-        else:
+        if not _before(f, g, s, hf[up], hg[up], hs[up]):
             break
-    hf[pos], hg[pos], hs[pos], hn[pos] = f, g, s, n
+        hf[pos] = hf[up]
+        hg[pos] = hg[up]
+        hs[pos] = hs[up]
+        hn[pos] = hn[up]
+        hpos[hn[pos]] = pos
+        pos = up
+    hf[pos] = f
+    hg[pos] = g
+    hs[pos] = s
+    hn[pos] = node
+    hpos[node] = pos
 
 
 @njit(cache=True)
-def _sift_down(hf: np.ndarray, hg: np.ndarray, hs: np.ndarray, hn: np.ndarray, size: int) -> None:
-    f, g, s, n = hf[0], hg[0], hs[0], hn[0]
+def _sift_down(
+    hf: np.ndarray, hg: np.ndarray, hs: np.ndarray, hn: np.ndarray, hpos: np.ndarray, size: int
+) -> None:
+    """After a pop: move the last entry (index ``size``) into the root's place and down."""
+    f = hf[size]
+    g = hg[size]
+    s = hs[size]
+    node = hn[size]
     pos = 0
     while True:
         child = 2 * pos + 1
         if child >= size:
             break
         right = child + 1
-        if right < size and _before(
-            hf[right], hg[right], hs[right], hf[child], hg[child], hs[child]
-        ):
-            child = right
-        if _before(hf[child], hg[child], hs[child], f, g, s):
-            hf[pos], hg[pos], hs[pos], hn[pos] = hf[child], hg[child], hs[child], hn[child]
-            pos = child
-        else:
+        if right < size:
+            f_right = hf[right]
+            f_child = hf[child]
+            if f_right != f_child:
+                # Which child is smaller is a coin toss for the branch predictor:
+                # pick it with arithmetic instead of a jump (same result).
+                child += np.int64(f_right < f_child)
+            elif _before(f_right, hg[right], hs[right], f_child, hg[child], hs[child]):
+                child = right
+        if not _before(hf[child], hg[child], hs[child], f, g, s):
             break
-    hf[pos], hg[pos], hs[pos], hn[pos] = f, g, s, n
+        hf[pos] = hf[child]
+        hg[pos] = hg[child]
+        hs[pos] = hs[child]
+        hn[pos] = hn[child]
+        hpos[hn[pos]] = pos
+        pos = child
+    hf[pos] = f
+    hg[pos] = g
+    hs[pos] = s
+    hn[pos] = node
+    hpos[node] = pos
 
 
 @njit(cache=True)
-def _grow_f(a: np.ndarray) -> np.ndarray:
-    b = np.empty(2 * a.shape[0], dtype=a.dtype)
-    b[: a.shape[0]] = a
-    return b
+def _corner_rule(mask: int) -> int:
+    """The moves the no-corner-cutting rule keeps, given the free-move bits (Fig. 7).
+
+    Cardinal moves (bits 1, 3, 5, 7) are kept; a diagonal only when both
+    cardinal cells beside it are free: upper-left (0) needs up (1) and left
+    (7), upper-right (2) up and right (3), lower-right (4) right and down (5),
+    lower-left (6) down and left.
+    """
+    up = (mask >> 1) & 1
+    right = (mask >> 3) & 1
+    down = (mask >> 5) & 1
+    left = (mask >> 7) & 1
+    return (
+        0b10101010
+        | (up & left)
+        | ((up & right) << 2)
+        | ((right & down) << 4)
+        | ((down & left) << 6)
+    )
 
 
 @njit(cache=True)
@@ -257,11 +317,28 @@ def best_first(
     ev_open = np.empty(nt, dtype=np.int64)
     ne = 0
 
-    cap = min(9 * n + 1, 4096)
-    hf = np.empty(cap)
-    hg = np.empty(cap)
-    hs = np.empty(cap, dtype=np.int64)
-    hn = np.empty(cap, dtype=np.int64)
+    # The free mask with a one-cell blocked border, flat: a child's cell is
+    # node_p + offset, and the border makes every bounds test unnecessary.
+    wp = width + 2
+    free = np.zeros((height + 2) * wp, dtype=np.uint8)
+    for yy in range(height):
+        row = (yy + 1) * wp + 1
+        for xx in range(width):
+            if not blocked[yy, xx]:
+                free[row + xx] = 1
+    off_p = MOVE_DY * wp + MOVE_DX
+    off_u = MOVE_DY * width + MOVE_DX
+
+    # OPEN as an indexed binary heap: one entry per open cell, hpos[cell] its
+    # place. Pushing a cell again (NodeImproved) updates its entry instead of
+    # adding a second one; see the improvement branch for why the pop order
+    # is exactly that of the generator's heapq with stale entries. At most N
+    # entries, so nothing grows; np.empty leaves untouched pages unallocated.
+    hf = np.empty(n)
+    hg = np.empty(n)
+    hs = np.empty(n, dtype=np.int64)
+    hn = np.empty(n, dtype=np.int64)
+    hpos = np.empty(n, dtype=np.int64)
     size = 0
     seq = 0
     diagonal = res * SQRT2
@@ -274,7 +351,11 @@ def best_first(
     f0 = 0.0 + w0 * h0
     g[start] = 0.0
     state[start] = S_OPEN
-    hf[0], hg[0], hs[0], hn[0] = f0, 0.0, seq, start
+    hf[0] = f0
+    hg[0] = 0.0
+    hs[0] = seq
+    hn[0] = start
+    hpos[start] = 0
     size = 1
     seq += 1
     open_count = 1
@@ -300,21 +381,17 @@ def best_first(
         if open_count == 0:  # no distinct cell left (the heap may hold stale entries)
             status = ST_NO_PATH
             break
-        # Pop the least (f, -g, seq); skip stale entries (cells improved, then closed).
-        # open_count > 0 guarantees a live entry is left.
-        while True:
-            f_pop = hf[0]
-            node = hn[0]
-            size -= 1
-            if size > 0:
-                hf[0], hg[0], hs[0], hn[0] = hf[size], hg[size], hs[size], hn[size]
-                _sift_down(hf, hg, hs, hn, size)
-            if state[node] != S_CLOSED:
-                break
+        # Pop the least (f, -g, seq). No stale entries exist (see above).
+        f_pop = hf[0]
+        node = hn[0]
+        size -= 1
+        if size > 0:
+            _sift_down(hf, hg, hs, hn, hpos, size)
         state[node] = S_CLOSED
         open_count -= 1
-        x = node % width
         y = node // width
+        x = node - y * width
+        node_p = (y + 1) * wp + x + 1
         g_node = g[node]
         p = parent[node]
         if theta and p >= 0:
@@ -343,21 +420,24 @@ def best_first(
             status = ST_FOUND
             break
         for k in range(8):
-            dx = MOVE_DX[k]
-            dy = MOVE_DY[k]
-            nx = x + dx
-            ny = y + dy
-            if nx < 0 or nx >= width or ny < 0 or ny >= height:
+            # Off the map or blocked: the padded free mask says both at once.
+            if free[node_p + off_p[k]] == 0:
                 continue
-            if blocked[ny, nx]:
-                continue
-            child = ny * width + nx
+            child = node + off_u[k]
             if state[child] == S_CLOSED:
                 continue
+            dx = MOVE_DX[k]
+            dy = MOVE_DY[k]
             diagonal_move = dx != 0 and dy != 0
             # No corner cutting (ALGORITHM.md §5): both cardinal cells beside the diagonal.
-            if diagonal_move and not corner_cutting and (blocked[y, nx] or blocked[ny, x]):
+            if (
+                diagonal_move
+                and not corner_cutting
+                and (free[node_p + dx] == 0 or free[node_p + dy * wp] == 0)
+            ):
                 continue
+            nx = x + dx
+            ny = y + dy
             new_parent = node
             visible = False
             if px >= 0:
@@ -385,14 +465,28 @@ def best_first(
             old_g = g[child]
             g[child] = new_g
             parent[child] = new_parent
-            if size == hf.shape[0]:
-                hf = _grow_f(hf)
-                hg = _grow_f(hg)
-                hs = _grow_f(hs)
-                hn = _grow_f(hn)
-            hf[size], hg[size], hs[size], hn[size] = f_child, new_g, seq, child
-            _sift_up(hf, hg, hs, hn, size)
-            size += 1
+            if not seen:
+                hf[size] = f_child
+                hg[size] = new_g
+                hs[size] = seq
+                hn[size] = child
+                hpos[child] = size
+                _sift_up(hf, hg, hs, hn, hpos, size)
+                size += 1
+            else:
+                # The generator pushes a second entry (f_child, -new_g, seq) and
+                # leaves the old one; the cell then pops at the smaller of the two
+                # keys and the other entry is skipped as stale. new_g < old g
+                # gives f_child <= old f: if f_child is smaller the new key wins;
+                # if the two f are equal the old key wins (larger g first), so
+                # the entry keeps it. Either way the entry holds the cell's
+                # smallest key, hence the same pop order (and popped f).
+                at = hpos[child]
+                if f_child < hf[at]:
+                    hf[at] = f_child
+                    hg[at] = new_g
+                    hs[at] = seq
+                    _sift_up(hf, hg, hs, hn, hpos, at)
             seq += 1
             if not seen:
                 state[child] = S_OPEN
@@ -621,3 +715,23 @@ def smooth(
     fx, fy = _smoothing_pass(blocked, res, px, py, k, D)  # step 2
     bx, by = _smoothing_pass(blocked, res, fx[::-1].copy(), fy[::-1].copy(), k, D)  # step 3
     return bx[::-1].copy(), by[::-1].copy()
+
+
+@njit(cache=True)
+def cells_xy(parent: np.ndarray, order: np.ndarray, width: int) -> tuple[np.ndarray, np.ndarray]:
+    """Flat parent links and expansion order as ``(x, y)`` int32 pairs (-1, -1 for none)."""
+    n = parent.shape[0]
+    parent_xy = np.empty((n, 2), dtype=np.int32)
+    for i in range(n):
+        p = parent[i]
+        if p < 0:
+            parent_xy[i, 0] = -1
+            parent_xy[i, 1] = -1
+        else:
+            parent_xy[i, 0] = p % width
+            parent_xy[i, 1] = p // width
+    order_xy = np.empty((order.shape[0], 2), dtype=np.int32)
+    for i in range(order.shape[0]):
+        order_xy[i, 0] = order[i] % width
+        order_xy[i, 1] = order[i] // width
+    return parent_xy, order_xy
