@@ -29,6 +29,7 @@ from typing import Any
 
 from maps import library
 from maps.errors import MapFormatError
+from maps.limits import DEFAULT_MAX_BYTES, read_text
 from maps.model import LoadedMap
 from planner.grid import GridMap
 
@@ -131,7 +132,7 @@ def open_map(
             found="no such file and no built-in map of that name",
             expected="a map file or one of: " + ", ".join(library.library_names()),
         )
-    kind = _format_for_read(path, format)
+    kind = _format_for_read(path, format, options.get("max_bytes"))
     module = importlib.import_module(_MODULES[kind])
     loaded: LoadedMap = module.read(path, **options)
     return loaded
@@ -139,7 +140,7 @@ def open_map(
 
 def _open_library(name: str, *, format: str | None, **options: Any) -> LoadedMap:
     item = library.entry(name)
-    kind = _format_for_read(item.path, format)
+    kind = _format_for_read(item.path, format, options.get("max_bytes"))
     if kind in ("text", "image", "npy"):  # formats that carry no resolution of their own
         options.setdefault("resolution", item.resolution)
     module = importlib.import_module(_MODULES[kind])
@@ -161,12 +162,12 @@ def _open_library(name: str, *, format: str | None, **options: Any) -> LoadedMap
     )
 
 
-def _format_for_read(path: Path, format: str | None) -> str:
+def _format_for_read(path: Path, format: str | None, max_bytes: int | None = None) -> str:
     if format is not None:
         return _check_format(format, path)
     suffix = path.suffix.lower()
     if suffix in _YAML_SUFFIXES:
-        return _sniff_yaml(path)
+        return _sniff_yaml(path, max_bytes or DEFAULT_MAX_BYTES)
     if suffix == ".scen":
         raise MapFormatError(
             path,
@@ -184,12 +185,11 @@ def _format_for_read(path: Path, format: str | None) -> str:
     return _BY_SUFFIX[suffix]
 
 
-def _sniff_yaml(path: Path) -> str:
+def _sniff_yaml(path: Path, max_bytes: int) -> str:
     # A ROS map_server YAML names its image; a geometric description never does. The
     # chosen reader parses (and size-checks) the file again: YAML files are small.
-    from maps.limits import read_text
-
-    return "ros" if re.search(r"(?m)^image\s*:", read_text(path)) else "description"
+    text = read_text(path, max_bytes)
+    return "ros" if re.search(r"(?m)^image\s*:", text) else "description"
 
 
 def _check_format(format: str, path: Path | None) -> str:
