@@ -35,3 +35,15 @@ def test_maps_imports_only_what_the_architecture_allows() -> None:
                     path.name,
                     name,
                 )
+
+
+def test_importing_maps_defers_the_heavy_libraries() -> None:
+    # The CLI imports maps for every subcommand: yaml, imageio and scipy load only when used.
+    import json
+    import subprocess
+    import sys
+
+    code = "import json, sys, maps; print(json.dumps(sorted(sys.modules)))"
+    out = subprocess.run([sys.executable, "-c", code], check=True, capture_output=True, text=True)
+    loaded = {name.split(".")[0] for name in json.loads(out.stdout)}
+    assert not loaded & {"yaml", "imageio", "scipy", "PIL", "viser"}
