@@ -97,8 +97,10 @@ class GuiPanel:
         gui = server.gui
         s = session
         act = app.act
+        # Folders are built in the order; ``order=`` shows the debugger's own controls
+        # (playback, editing, inspection) first in the panel.
 
-        with gui.add_folder("Map"):
+        with gui.add_folder("Map", order=60):
             self.map_choice = gui.add_dropdown("Map", _map_choices(s), initial_value=_map_name(s))
             self.map_choice.on_update(lambda e: act(e.client, lambda: s.load_map(e.target.value)))
             self.upload = gui.add_upload_button("Upload map", hint="Any format maps.load reads")
@@ -122,7 +124,7 @@ class GuiPanel:
             self.redo = gui.add_button("Redo")
             self.redo.on_click(lambda e: act(e.client, s.redo))
 
-        with gui.add_folder("Edit"):
+        with gui.add_folder("Edit", order=20):
             self.edit_mode = gui.add_button_group("Edit mode", tuple(EDIT_MODE_LABELS.values()))
             self.edit_mode.on_click(
                 lambda e: act(e.client, lambda: s.set_edit_mode(EDIT_MODE_BY_LABEL[e.target.value]))
@@ -131,7 +133,7 @@ class GuiPanel:
             self.brush = gui.add_slider("Brush size", 1, MAX_BRUSH, 1, s.brush)
             self.brush.on_update(lambda e: act(e.client, lambda: s.set_brush(int(e.target.value))))
 
-        with gui.add_folder("Planner"):
+        with gui.add_folder("Planner", order=40):
             self.algorithm = gui.add_dropdown(
                 "Algorithm", _algorithm_names(), initial_value=s.algorithm
             )
@@ -153,7 +155,7 @@ class GuiPanel:
             self.footprint = gui.add_checkbox("Robot footprint", False)
             self.footprint.on_update(lambda e: app.scene.set_overlays(footprint=e.target.value))
 
-        with gui.add_folder("Playback"):
+        with gui.add_folder("Playback", order=10):
             self.step = gui.add_button("Step")
             self.step.on_click(lambda e: act(e.client, lambda: s.step(1)))
             self.step10 = gui.add_button("Step ×10")
@@ -182,13 +184,13 @@ class GuiPanel:
             self.timeline.on_update(lambda e: act(e.client, lambda: s.seek(int(e.target.value))))
             self.progress = gui.add_markdown(_progress_text(s))
 
-        with gui.add_folder("Inspect"):
+        with gui.add_folder("Inspect", order=30):
             self.inspect_text = gui.add_markdown(_inspect_text(s))
 
-        with gui.add_folder("Measures"):
+        with gui.add_folder("Measures", order=50):
             self.measures_text = gui.add_markdown(_measures_text(s))
 
-        with gui.add_folder("Export", expand_by_default=False):
+        with gui.add_folder("Export", order=70, expand_by_default=False):
             self.export_path_json = gui.add_button("Path JSON")
             self.export_path_json.on_click(
                 lambda e: app.download(e.client, lambda: exports.path_json(s))
@@ -436,7 +438,9 @@ def _rate_text(session: Session) -> str:
 
 def _progress_text(session: Session, frame: Frame | None = None) -> str:
     frame = session.frame() if frame is None else frame
-    return f"**{frame.progress}**" + (" · playing" if session.playing else "")
+    speed = "as fast as possible" if session.speed is None else f"{session.speed:g} expansions/s"
+    state = "playing" if session.playing else "paused"
+    return f"**{frame.progress}**  \n{state} · speed {speed}"
 
 
 def _inspect_text(session: Session) -> str:
