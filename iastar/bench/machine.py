@@ -77,4 +77,13 @@ def describe(engine: str) -> dict[str, Any]:
         "git_commit": git_commit(),
         "engine": engine,
         "kernel_available": kernel,
+        "load_average": load_average(),
     }
+
+
+def load_average() -> list[float] | None:
+    """The 1, 5 and 15 minute load averages: other work on the machine slows every timing."""
+    try:
+        return [round(v, 2) for v in os.getloadavg()]
+    except (AttributeError, OSError):
+        return None

@@ -295,7 +295,7 @@ def tabulate(
     )
     summary = [
         f"A* (no corner cutting) against the optimal lengths: {len(mismatches)} mismatches in "
-        f"{len(astar):,} scenarios (largest |difference| {worst:.2g}; tolerance 1e-3, or half "
+        f"{len(astar):,} scenarios (largest |difference| {worst:.3g}; tolerance 1e-3, or half "
         "the last printed digit of the older files).",
     ]
     runs = len(records)
@@ -307,6 +307,13 @@ def tabulate(
         f"; target < {TIME_BUDGET_S:.0f} s for the whole folder: {verdict}"
         + ("" if config.limit is None else " (this run used --limit, so it is not the full folder)")
         + "."
+    )
+    planning = sum(r.time_s for r in records if math.isfinite(r.time_s))
+    summary.append(
+        f"CPU time of the workers {execution.cpu_s:.1f} s (planning itself, summed over runs: "
+        f"{planning:.1f} s), so an idle machine with {execution.workers} free core(s) needs at "
+        f"least {execution.cpu_s / max(1, execution.workers):.0f} s; wall time above that is "
+        "other work on the machine (see the load average in the header)."
     )
     if errors:
         summary.append(f"{len(errors)} runs raised an error (see results.json, extra.error).")

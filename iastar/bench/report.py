@@ -134,6 +134,7 @@ def _results(
                     "interrupted": s.execution.interrupted,
                     "wall_s": s.execution.wall_s,
                     "warm_up_s": s.execution.warm_up_s,
+                    "cpu_s": s.execution.cpu_s,
                     "workers": s.execution.workers,
                     "summary": list(s.output.summary),
                     "notes": [*s.plan.notes, *s.output.notes],
@@ -217,7 +218,8 @@ def _markdown(
         f"- Versions: {versions}",
         f"- Engine: {machine['engine']} (compiled kernel available: "
         f"{'yes' if machine['kernel_available'] else 'no'})",
-        f"- Total wall time: {wall_s:.1f} s",
+        f"- Total wall time: {wall_s:.1f} s; load average when the report was written "
+        f"(1, 5, 15 min): {machine.get('load_average')} on {machine['cpus']} CPUs",
         "- Timing: median of repeated runs of search + smoothing (ALGORITHM.md §7); kernel "
         "compilation and one warm-up run per query excluded.",
         "- Every run, with its options and measures, is in `results.json` (runs as rows of "
@@ -252,7 +254,7 @@ def _section_markdown(out: Path, section: Section) -> list[str]:
     lines.append(
         f"Ran {execution.queries_done} of {execution.queries_total} queries "
         f"({len(execution.records)} runs) in {execution.wall_s:.1f} s on "
-        f"{execution.workers} worker(s)"
+        f"{execution.workers} worker(s), {execution.cpu_s:.1f} CPU s"
         + (" — **interrupted**" if execution.interrupted else "")
         + "."
     )

@@ -266,13 +266,18 @@ def run_query(query: Query, engine: str = "auto") -> list[RunRecord]:
     ]
 
 
-def run_chunk(chunk: Sequence[Query], engine: str) -> list[RunRecord]:
-    """A worker's unit of work: queries on one map (loaded once, then cached)."""
+def run_chunk(chunk: Sequence[Query], engine: str) -> tuple[list[RunRecord], float]:
+    """A worker's unit of work: queries on one map (loaded once, then cached).
+
+    Returns the records and the CPU seconds this process spent on them, which, unlike
+    wall time, other work on the machine does not inflate.
+    """
     warm_up()
+    began = time.process_time()
     records: list[RunRecord] = []
     for query in chunk:
         records.extend(run_query(query, engine))
-    return records
+    return records, time.process_time() - began
 
 
 def _init_worker() -> None:
@@ -324,6 +329,9 @@ class Execution:
         Wall time of the whole run (dispatch, loading and all), seconds.
     warm_up_s : float
         Kernel compile/cache-load time in this process, excluded from every measured time.
+    cpu_s : float
+        CPU seconds spent running the queries, summed over processes (load-independent,
+        unlike ``wall_s``).
     workers : int
         Worker processes used (1 = in this process).
     """
@@ -334,6 +342,7 @@ class Execution:
     queries_total: int
     wall_s: float
     warm_up_s: float
+    cpu_s: float
     workers: int
 
 
@@ -384,6 +393,7 @@ def execute(
     interrupted = False
     report = on_progress or (lambda n: None)
     if workers == 1:
+        began = time.process_time()
         try:
             for query in queries:
                 records.extend(run_query(query, engine))
@@ -391,16 +401,20 @@ def execute(
                 report(1)
         except KeyboardInterrupt:
             interrupted = True
+        cpu_s = time.process_time() - began
     else:
         context = multiprocessing.get_context("spawn")
         executor = cf.ProcessPoolExecutor(
             max_workers=workers, mp_context=context, initializer=_init_worker
         )
         futures = {executor.submit(run_chunk, chunk, engine): len(chunk) for chunk in chunks}
-        collected: set[cf.Future[list[RunRecord]]] = set()
+        cpu_s = 0.0
+        collected: set[cf.Future[tuple[list[RunRecord], float]]] = set()
         try:
             for future in cf.as_completed(futures):
-                records.extend(future.result())
+                batch, seconds = future.result()
+                records.extend(batch)
+                cpu_s += seconds
                 collected.add(future)
                 done += futures[future]
                 report(futures[future])
@@ -413,7 +427,9 @@ def execute(
             cf.wait(left, timeout=300)
             for future in left:
                 if future.done() and not future.cancelled() and future.exception() is None:
-                    records.extend(future.result())
+                    batch, seconds = future.result()
+                    records.extend(batch)
+                    cpu_s += seconds
                     done += futures[future]
         finally:
             executor.shutdown(wait=True, cancel_futures=True)
@@ -425,6 +441,7 @@ def execute(
         queries_total=len(queries),
         wall_s=time.perf_counter() - started,
         warm_up_s=warm_up_s,
+        cpu_s=cpu_s,
         workers=workers,
     )
 
