@@ -592,3 +592,14 @@ def test_random_click_sequences_leave_the_grid_and_scene_an_oracle_predicts(
         assert (0 if boxes is None else len(boxes.batched_positions)) == int(oracle.sum())
 
     run()
+
+
+def test_view_command_on_an_unknown_map_fails_in_one_line(
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    from iastar.cli import main
+
+    assert main(["view", "no-such-map-anywhere", "--port", "0"]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("iastar view: error:")
+    assert "no-such-map-anywhere" in err[0]
