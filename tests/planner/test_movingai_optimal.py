@@ -80,6 +80,7 @@ def test_reader_flips_rows_to_our_bottom_up_y(movingai_dir: Path) -> None:
 
 
 @pytest.mark.slow
+@pytest.mark.timeout(3600)  # maze512-1-0 alone has 12,120 lines; the default 300 s is too short
 @pytest.mark.parametrize("name", MAPS)
 def test_every_scenario_matches_the_optimal_length(movingai_dir: Path, name: str) -> None:
     grid, scenarios = load(movingai_dir, name)
