@@ -1,7 +1,7 @@
 """The improved A* (IA*) of the paper, composed step by step (paper §3.5, steps 1–11).
 
-IA* is A*'s loop with three marked changes, each of which can be switched off
-for an ablation:
+IA* is A*'s loop with three changes, each of which can be switched off for an
+ablation, and one variant that the paper's text suggests:
 
 =================  =====================================================  ============
 option             change to traditional A*                               paper
@@ -14,15 +14,20 @@ option             change to traditional A*                               paper
 
 The steps of §3.5, and where each one lives:
 
-1. model the map and compute the obstacle rate P (Eq. 6):
-   :func:`planner.obstacle_rate.obstacle_rate`, and ``w = 1 − ln P`` (Eq. 9):
-   :func:`planner.obstacle_rate.weight_from_rate`;
-2. OPEN = {S}, CLOSED = {} — 9. rebuild the path from the parents: the shared
-   best-first loop :func:`planner.search.best_first_events`, given the Fig. 7
-   child rule (step 4) and the weighted evaluation function (steps 5–6,
-   Eq. 7–9);
-10. bidirectional smoothing: :func:`planner.smoothing.smoothing_events`;
-11. output the path: the final ``PlanFinished`` event.
+Step 1
+    Model the map and compute the obstacle rate P (Eq. 6) and the weight
+    ``w = 1 − ln P`` (Eq. 9): :func:`ia_star_setup`, with
+    :func:`planner.obstacle_rate.obstacle_rate` and
+    :func:`planner.obstacle_rate.weight_from_rate`.
+Steps 2–9
+    OPEN = {S}; pop the lowest f, close it, stop at G; generate the children
+    under the Fig. 7 rule (step 4) and evaluate them with Eq. 7–9 (steps 5–6);
+    fail when OPEN is empty (step 8); rebuild the path from the parents
+    (step 9): the shared loop :func:`planner.search.best_first_events`.
+Step 10
+    Bidirectional smoothing: :func:`planner.smoothing.smoothing_events`.
+Step 11
+    Output the path: the final ``PlanFinished`` event.
 
 With every change off (``use_weight=False``, ``child_rules=False``,
 ``smoothing=False``), IA* is the paper's traditional A* with the Euclidean

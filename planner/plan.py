@@ -245,8 +245,10 @@ def plan(
     -------
     PlanResult
         ``metrics.time_s`` is the wall time (``time.perf_counter``) of the
-        search plus smoothing, P and w included, event bookkeeping excluded
-        where it can be.
+        search plus smoothing, the obstacle rate and weight included. On the
+        reference engine that includes making the events (they are the
+        search) but not folding them into the record; validation is never
+        timed.
 
     Raises
     ------
