@@ -2,9 +2,13 @@
 
 For each map (random grids of 50, 200 and 1000 cells a side at 20 % and 35 %
 obstacles, a 1000×1000 rooms map, and the longest scenarios of each Moving AI
-map) this measures, as medians of ``--repeat`` runs after one untimed warm-up
-run (compilation is measured apart, by ``planner.fast.warm_up``):
+map) this measures, as medians of ``--repeat`` rounds after one untimed warm-up
+call each (every round runs each contender once, in turn, so that load from
+other jobs hits all alike; compilation is measured apart, by
+``planner.fast.warm_up``):
 
+* ``kernel``: the bare compiled search, ``planner.fast.kernel_best_first``
+  (A*, Euclidean, no corner cutting, no record);
 * ``astar``: ``plan(..., "astar", corner_cutting=False, engine="kernel")``,
   with the per-node record (the default) and with ``record=False``;
 * ``ia-star``: ``plan(..., "ia-star", engine="kernel")`` with its defaults
@@ -181,15 +185,22 @@ def scipy_graph(blocked: npt.NDArray[np.bool_], resolution: float) -> object:
 
 
 # -- timing -------------------------------------------------------------------------------------
-def median_seconds(run: Callable[[], object], repeat: int) -> float:
-    """Median wall time of ``repeat`` calls after one untimed warm-up call."""
-    run()
-    times = []
-    for _ in range(repeat):
-        began = time.perf_counter()
+def interleaved_medians(runs: dict[str, Callable[[], object]], repeat: int) -> dict[str, float]:
+    """Median wall time of each callable over ``repeat`` rounds, after one untimed warm-up each.
+
+    Each round calls every callable once, in turn, so that a burst of load
+    from other jobs on the machine slows all of them alike and the ratios
+    between them stay fair.
+    """
+    for run in runs.values():
         run()
-        times.append(time.perf_counter() - began)
-    return statistics.median(times)
+    times: dict[str, list[float]] = {name: [] for name in runs}
+    for _ in range(repeat):
+        for name, run in runs.items():
+            began = time.perf_counter()
+            run()
+            times[name].append(time.perf_counter() - began)
+    return {name: statistics.median(values) for name, values in times.items()}
 
 
 @dataclass
@@ -200,6 +211,7 @@ class Row:
     cells: int
     build: float
     scipy: float
+    kernel: float
     astar: float
     astar_lean: float
     ia_star: float
@@ -223,6 +235,7 @@ def measure(case: Case, repeat: int, with_reference: bool) -> Row:
     from scipy.sparse.csgraph import dijkstra
 
     from planner import plan
+    from planner.fast import kernel_best_first
 
     grid = case.grid
     blocked = np.asarray(grid.blocked)
@@ -234,7 +247,6 @@ def measure(case: Case, repeat: int, with_reference: bool) -> Row:
     graph = scipy_graph(blocked, resolution)
     build = time.perf_counter() - began
     source = s[1] * width + s[0]
-    scipy_t = median_seconds(lambda: dijkstra(graph, indices=source), repeat)
     optimum = float(dijkstra(graph, indices=source)[g[1] * width + g[0]])
 
     def astar(record: bool = True) -> Any:
@@ -243,35 +255,56 @@ def measure(case: Case, repeat: int, with_reference: bool) -> Row:
     def ia_star() -> Any:
         return plan(grid, s, g, "ia-star", engine="kernel")
 
-    astar_t = median_seconds(astar, repeat)
-    lean_t = median_seconds(lambda: astar(False), repeat)
-    ia_t = median_seconds(ia_star, repeat)
-    found = astar()
-    ia_found = ia_star()
-    agree = bool(abs(found.metrics.length_m - optimum) < 1e-6)
-
-    reference_t = None
-    if with_reference and height * width <= REFERENCE_MAX_CELLS:
-        reference_t = median_seconds(
-            lambda: plan(grid, s, g, "astar", corner_cutting=False, engine="reference"),
-            repeat,
+    def kernel_only() -> Any:
+        return kernel_best_first(
+            grid,
+            s,
+            g,
+            heuristic="euclidean",
+            weight=1.0,
+            corner_cutting=False,
+            max_expansions=None,
+            want_record=False,
         )
 
-    pyastar_t = None
+    runs: dict[str, Callable[[], object]] = {
+        "scipy": lambda: dijkstra(graph, indices=source),
+        "kernel": kernel_only,
+        "astar": astar,
+        "lean": lambda: astar(False),
+        "ia": ia_star,
+    }
+    if with_reference and height * width <= REFERENCE_MAX_CELLS:
+        runs["reference"] = lambda: plan(
+            grid, s, g, "astar", corner_cutting=False, engine="reference"
+        )
     peer = _pyastar2d()
     if peer is not None:
         weights = np.where(blocked, np.inf, 1.0).astype(np.float32)
         # pyastar2d takes (row, column) = (y, x); our row 0 is the bottom, which it does not mind.
-        pyastar_t = median_seconds(
-            lambda: peer.astar_path(weights, (s[1], s[0]), (g[1], g[0]), allow_diagonal=True),
-            repeat,
+        runs["pyastar2d"] = lambda: peer.astar_path(
+            weights, (s[1], s[0]), (g[1], g[0]), allow_diagonal=True
         )
+    t = interleaved_medians(runs, repeat)
+    found = astar()
+    ia_found = ia_star()
+    agree = bool(abs(found.metrics.length_m - optimum) < 1e-6)
+    scipy_t, kernel_t, astar_t, lean_t, ia_t = (
+        t["scipy"],
+        t["kernel"],
+        t["astar"],
+        t["lean"],
+        t["ia"],
+    )
+    reference_t = t.get("reference")
+    pyastar_t = t.get("pyastar2d")
 
     return Row(
         case=case.name,
         cells=height * width,
         build=build,
         scipy=scipy_t,
+        kernel=kernel_t,
         astar=astar_t,
         astar_lean=lean_t,
         ia_star=ia_t,
@@ -324,6 +357,8 @@ def print_table(rows: Sequence[Row], compile_s: float) -> None:
         "map",
         "scipy build",
         "scipy",
+        "kernel",
+        "×",
         "astar",
         "×",
         "astar no-rec",
@@ -344,6 +379,8 @@ def print_table(rows: Sequence[Row], compile_s: float) -> None:
             r.case,
             _ms(r.build),
             _ms(r.scipy),
+            _ms(r.kernel),
+            _ratio(r.scipy, r.kernel),
             _ms(r.astar),
             _ratio(r.scipy, r.astar),
             _ms(r.astar_lean),
@@ -378,21 +415,25 @@ def markdown(rows: Sequence[Row], compile_s: float, command: str, repeat: int) -
         "Each cell is **SciPy's median time ÷ ours**, measured in the same run: above 1 is "
         "faster than `scipy.sparse.csgraph.dijkstra(graph, indices=start)` on the same "
         "8-connected graph without corner cutting (graph built outside the timer). "
+        "`kernel` is the bare search `planner.fast.kernel_best_first` (A*, Euclidean, "
+        "no corner cutting, no record), "
         "`astar` is `plan(..., 'astar', corner_cutting=False, engine='kernel')` with its "
-        "per-node record, `no-rec` the same with `record=False`, `ia-star` "
+        "per-node record (so it includes `plan`'s validation, record arrays and measures), "
+        "`no-rec` the same with `record=False`, `ia-star` "
         "`plan(..., 'ia-star', engine='kernel')` with its defaults (smoothing included), "
         "`reference` the event generator (maps ≤ 200² only)"
         + (f", `pyastar2d` the C++ A* of {peer} (diagonals may cut corners there)" if peer else "")
         + ". `expanded` counts closed nodes; `ok`: the kernel's A* length equals SciPy's "
         "distance to the goal.",
         "",
-        "| map | astar | no-rec | ia-star | reference | pyastar2d | expanded astar / ia-star "
-        "| ok |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | :-: |",
+        "| map | kernel | astar | no-rec | ia-star | reference | pyastar2d "
+        "| expanded astar / ia-star | ok |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | :-: |",
     ]
     for r in rows:
         lines.append(
-            f"| {r.case} | {_ratio(r.scipy, r.astar)} | {_ratio(r.scipy, r.astar_lean)} "
+            f"| {r.case} | {_ratio(r.scipy, r.kernel)} | {_ratio(r.scipy, r.astar)} "
+            f"| {_ratio(r.scipy, r.astar_lean)} "
             f"| {_ratio(r.scipy, r.ia_star)} | {_ratio(r.scipy, r.reference)} "
             f"| {_ratio(r.scipy, r.pyastar2d)} | {r.expanded_astar} / {r.expanded_ia} "
             f"| {'yes' if r.agree else 'NO'} |"
@@ -491,6 +532,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         if (argv if argv is not None else sys.argv[1:])
         else ""
     )
+    if os.environ.get("PYTHONPATH"):  # e.g. where pyastar2d was unpacked for this run
+        command = f"PYTHONPATH={os.environ['PYTHONPATH']} {command}"
     if not args.no_write:
         write_results(markdown(rows, compile_s, command.strip(), args.repeat))
         print(f"wrote the ## planner section of {RESULTS.relative_to(REPO)}", file=sys.stderr)

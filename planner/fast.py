@@ -171,7 +171,8 @@ def _weight_args(
 
 
 def _cells(flat: npt.NDArray[np.int64], width: int) -> tuple[Cell, ...]:
-    return tuple((int(i % width), int(i // width)) for i in flat)
+    # tolist() gives Python ints in one call; a loop over numpy scalars is 5x slower.
+    return tuple(zip((flat % width).tolist(), (flat // width).tolist(), strict=True))
 
 
 def _record(

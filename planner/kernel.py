@@ -18,6 +18,26 @@ Conventions shared by all kernels:
 * no ``fastmath``: reassociating ``g + w * h`` or contracting it to an FMA
   could change a last bit and flip a tie, so both engines would disagree.
 
+One implementation choice differs from the generator without changing any
+result: OPEN is an *indexed* heap (one entry per open cell, updated in place
+when the cell improves) where the generator pushes a second entry and skips
+the stale one later. The entry always holds the smallest key the cell was
+pushed with, which is the key the generator pops it at, so the expansion
+order, the popped ``f`` and every event are the same (``best_first`` says
+why in detail; ``tests/planner/test_kernel_agreement.py`` checks it event for
+event). It keeps OPEN at most N entries, so nothing grows during a search.
+
+Where the written spec and the reference code differ, the kernel follows the
+code (the code is what both engines are tested against):
+
+* smoothing candidates stop at ``j·k < m − 1e-9`` (``planner/smoothing.py``),
+  where ARCHITECTURE.md says ``j·k < m``; the tolerance only keeps a rounding
+  error from adding a duplicate of Q;
+* the point–segment distance is the reference's exact expression (projection
+  clamped to [0, 1], ``t = 0`` for A = B), so ``d == D`` cases round alike;
+* when ``max_expansions`` is reached and OPEN is empty at the same time, the
+  status is STOPPED (the generator tests the limit first).
+
 References
 ----------
 Processes 2024, 12(5), 855, §2.2, §3.2–3.5. DOI: 10.3390/pr12050855
