@@ -54,6 +54,11 @@ if TYPE_CHECKING:
     from viewer.session import Frame, Session
 
 
+AMBIENT = 0.8
+"""Ambient light intensity (lit meshes only; the per-cell point layer is unlit)."""
+SUN = 0.35
+"""Directional light intensity (tops get it fully, sides partly)."""
+
 BATCHED_OBSTACLE_LIMIT = 150_000
 """Above this many obstacle cells, obstacles are flat tops in a point cloud, not boxes."""
 
@@ -93,7 +98,16 @@ class SceneView:
         self.show_footprint = False
         """Whether the robot footprint is drawn at S."""
         self._scene.set_up_direction("+z")
+        self._light()
         self._bind_pointer()
+
+    def _light(self) -> None:
+        # Blocks dark like the paper's obstacles, their sides darker than their tops: no
+        # environment map, a moderate ambient light and a weak sun from the lower left.
+        self._scene.configure_environment_map(hdri=None)
+        self._scene.configure_default_lights(enabled=False, cast_shadow=False)
+        self._scene.add_light_ambient("/lights/ambient", intensity=AMBIENT)
+        self._scene.add_light_directional("/lights/sun", intensity=SUN, position=(-0.4, -0.6, 1.0))
 
     # -- public API --------------------------------------------------------------------------------
 
@@ -167,21 +181,7 @@ class SceneView:
         height_cells, width_cells = grid.shape
         if self._shape != grid.shape or self._resolution != res:
             # Positions are sent once per map size; every later frame only re-assigns colours.
-            points = layers.cell_centers(grid, layers.Z.search * res)
-            self._put(
-                "/map/cells",
-                self._scene.add_point_cloud(
-                    "/map/cells",
-                    points=points,
-                    colors=np.broadcast_to(
-                        np.array(layers.COLORS["free"], dtype=np.uint8), points.shape
-                    ).copy(),
-                    point_size=res,
-                    point_shape="square",
-                    point_shading="flat",
-                    precision=point_precision(points, res),
-                ),
-            )
+            self._put("/map/cells", self._add_cells(grid))
             self._put(
                 "/map/grid",
                 self._scene.add_grid(
@@ -217,6 +217,31 @@ class SceneView:
 
     map_builds = 0
     """How many times the obstacle geometry was rebuilt (tests check it is only on map changes)."""
+
+    def _add_cells(self, grid: GridMap) -> Any:
+        res = float(grid.resolution)
+        centers = layers.cell_centers(grid, layers.Z.search * res)
+        free = np.broadcast_to(np.array(layers.COLORS["free"], dtype=np.uint8), centers.shape)
+        # One square point per cell, unlit, so its colour is exactly the legend's (instanced tiles
+        # were tried: lit and tone-mapped, their pale search colours were hard to read).
+        return self._scene.add_point_cloud(
+            "/map/cells",
+            points=centers,
+            colors=free.copy(),
+            point_size=res,
+            point_shape="square",
+            point_shading="flat",
+            precision=point_precision(centers, res),
+        )
+
+    def cell_count(self) -> int:
+        """How many cells the search layer draws (one per map cell)."""
+        handle = self._handles.get("/map/cells")
+        return 0 if handle is None else len(handle.points)
+
+    def cell_colors(self) -> npt.NDArray[np.uint8]:
+        """The search layer's current colours, ``(H·W, 3)`` in row-major ``[y, x]`` order."""
+        return np.asarray(self._handles["/map/cells"].colors, dtype=np.uint8).reshape(-1, 3)
 
     def _draw_blocks(
         self,

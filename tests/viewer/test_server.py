@@ -52,7 +52,7 @@ def client(app: ViewerApp) -> SyntheticClient:
 
 
 def _cloud_colors(app: ViewerApp) -> np.ndarray:
-    return np.asarray(app.scene.handle("/map/cells").colors).reshape(HEIGHT, WIDTH, 3)
+    return app.scene.cell_colors().reshape(HEIGHT, WIDTH, 3)
 
 
 def _count_color(colors: np.ndarray, name: str) -> int:
@@ -85,7 +85,7 @@ def test_scene_holds_map_and_plan_that_planner_computes(app: ViewerApp) -> None:
     ):
         assert name in names, f"{name} missing from {sorted(names)}"
     # One point per cell (no node per cell), obstacles exactly at the occupied cells' centres.
-    assert len(app.scene.handle("/map/cells").points) == WIDTH * HEIGHT
+    assert app.scene.cell_count() == WIDTH * HEIGHT
     boxes = np.asarray(app.scene.handle("/map/obstacles").batched_positions)
     drawn = {(int(x), int(y)) for x, y in np.floor(boxes[:, :2]).astype(int)}
     ys, xs = np.nonzero(grid.occupancy)
@@ -334,7 +334,7 @@ def test_upload_of_a_good_map_replaces_it_and_download_round_trips(
     assert grid.shape == (4, 6)
     assert grid.occupancy[2, 1:4].all() and int(grid.occupancy.sum()) == 3
     assert app.wait_rendered()
-    assert len(app.scene.handle("/map/cells").points) == 24
+    assert app.scene.cell_count() == 24
     client.set_value(app.gui.export_format, "map")
     client.press(app.gui.download)
     downloads = client.downloads()
@@ -465,7 +465,7 @@ def test_random_map_and_clear_obstacles(app: ViewerApp, client: SyntheticClient)
     client.press(app.gui.random)
     assert app.session.grid.shape == (25, 30)
     assert app.wait_rendered()
-    assert len(app.scene.handle("/map/cells").points) == 750
+    assert app.scene.cell_count() == 750
     client.press(app.gui.clear)
     assert not app.session.grid.occupancy.any()
     assert app.wait_rendered()
@@ -508,7 +508,7 @@ def test_a_1000_by_1000_map_opens_and_can_be_edited(
     assert grid.shape == (1000, 1000)
     assert app.wait_rendered(60)
     # One point per cell, and obstacles too many for boxes are flat tops in one point cloud.
-    assert len(app.scene.handle("/map/cells").points) == 1_000_000
+    assert app.scene.cell_count() == 1_000_000
     assert len(scene_node_names(app.server)) < 60  # no node per cell
     obstacles = app.scene.handle("/map/obstacles")
     count = int(grid.occupancy.sum())
@@ -519,7 +519,7 @@ def test_a_1000_by_1000_map_opens_and_can_be_edited(
     assert not app.session.grid.occupancy[ys[0], xs[0]]
     assert app.wait_rendered(60)
     assert len(app.scene.handle("/map/obstacles").points) == count - 1
-    colors = np.asarray(app.scene.handle("/map/cells").colors)
+    colors = app.scene.cell_colors()
     assert tuple(colors[ys[0] * 1000 + xs[0]]) != layers.COLORS["obstacle"]
 
 
