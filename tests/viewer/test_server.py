@@ -603,3 +603,21 @@ def test_view_command_on_an_unknown_map_fails_in_one_line(
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith("iastar view: error:")
     assert "no-such-map-anywhere" in err[0]
+
+
+def test_inflated_cells_are_drawn_apart_from_obstacles() -> None:
+    occupancy = _wall_grid().occupancy
+    inflated = np.zeros_like(occupancy)
+    inflated[0:9, 8] = True  # a band beside the wall
+    grid = GridMap(occupancy, inflated=inflated)
+    app = ViewerApp(port=0, session=Session(grid=grid, start=START, goal=GOAL))
+    try:
+        boxes = np.asarray(app.scene.handle("/map/inflated").batched_positions)
+        assert sorted({int(x) for x in np.floor(boxes[:, 0])}) == [8] and len(boxes) == 9
+        obstacles = app.scene.handle("/map/obstacles")
+        assert len(obstacles.batched_positions) == int(occupancy.sum())
+        colors = _cloud_colors(app)
+        assert _count_color(colors, "inflated") == 9
+        assert _count_color(colors, "obstacle") == int(occupancy.sum())
+    finally:
+        app.stop()
