@@ -512,11 +512,10 @@ def best_first(
                 state[child] = S_OPEN
                 open_count += 1
                 generated += 1
-            if want_record:
-                rec_h[child] = h_child
-                rec_f[child] = f_child
-                if not seen:
-                    rec_opened[child] = index
+            if want_record and not seen:
+                # h and f of open cells are filled in after the search (fewer
+                # scattered writes in the loop); only this must be kept now.
+                rec_opened[child] = index
             if want_trace:
                 ev_kind[ne] = EV_IMPROVED if seen else EV_OPENED
                 ev_node[ne] = child
@@ -527,6 +526,17 @@ def best_first(
                 ev_old_g[ne] = old_g
                 ne += 1
 
+    if want_record:
+        # f of a cell still in OPEN is its heap entry's f, which always equals
+        # the f of its last NodeOpened/NodeImproved (see the improvement
+        # branch); closed cells got their popped f above. h is a function of
+        # the cell alone, computed here by the same expression as in the loop.
+        for i in range(size):
+            rec_f[hn[i]] = hf[i]
+        for i in range(n):
+            if state[i] != S_UNREACHED:
+                yi = i // width
+                rec_h[i] = heuristic_m(hcode, i - yi * width, yi, gx, gy, res)
     path = _trace_path(parent, start, goal) if status == ST_FOUND else np.empty(0, np.int64)
     return (
         status,
