@@ -8,6 +8,7 @@ what the scene holds against what the planner computes on its own.
 
 from __future__ import annotations
 
+import itertools
 import math
 import threading
 from collections.abc import Iterator
@@ -621,3 +622,74 @@ def test_inflated_cells_are_drawn_apart_from_obstacles() -> None:
         assert _count_color(colors, "obstacle") == int(occupancy.sum())
     finally:
         app.stop()
+
+
+def test_smoothing_steps_draw_each_candidate_segment_and_its_obstacle(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    session = app.session
+    assert session.timeline_length > session.search_steps, "IA* smooths: checks follow T"
+    seen = {True: 0, False: 0}
+    for t in range(session.search_steps + 1, session.timeline_length):
+        client.set_value(app.gui.timeline, t)
+        assert app.wait_rendered()
+        segment = session.frame().segment
+        assert segment is not None
+        drawn = app.scene.handle("/search/segment")
+        ends = np.asarray(drawn.points, dtype=np.float64)[0, :, :2]
+        np.testing.assert_allclose(ends, [segment.a, segment.b], atol=1e-5)
+        rgb = tuple(int(c) for c in np.asarray(drawn.colors)[0, 0])
+        assert rgb == layers.COLORS["segment_safe" if segment.safe else "segment_unsafe"]
+        box = app.scene.handle("/search/obstacle")
+        if segment.obstacle is None:
+            assert box is None
+        else:
+            centre = np.asarray(box.position)[:2]
+            np.testing.assert_allclose(centre, np.asarray(segment.obstacle) + 0.5)
+        seen[segment.safe] += 1
+    assert seen[True] and seen[False], "the wall map has both safe and unsafe candidates"
+    client.press(app.gui.run_to_end)
+    assert app.wait_rendered()
+    assert app.scene.handle("/search/segment") is None
+
+
+def test_band_and_footprint_overlays(app: ViewerApp, client: SyntheticClient) -> None:
+    client.set_value(app.gui.band, True)
+    client.set_value(app.gui.footprint, True)
+    assert app.wait_rendered()
+    band = app.scene.handle("/paths/band")
+    d = app.session.safety_distance
+    assert band is not None and d == pytest.approx(0.8)
+    vertices = np.asarray(band.vertices, dtype=np.float64)[:, :2]
+    path = app.session.result.path
+    # Every band vertex lies within D of the smoothed path (and some at exactly D).
+    distances = [_point_polyline_distance(v, path) for v in vertices]
+    assert max(distances) <= d + 1e-4 and max(distances) >= d - 1e-3
+    ring = np.asarray(app.scene.handle("/paths/footprint").points, dtype=np.float64)
+    radii = np.linalg.norm(ring[:, :, :2].reshape(-1, 2) - (1.5, 1.5), axis=1)
+    np.testing.assert_allclose(radii, app.session.grid.robot_radius, rtol=1e-5)
+    client.set_value(app.gui.band, False)
+    assert app.wait_rendered()
+    assert app.scene.handle("/paths/band") is None
+
+
+def _point_polyline_distance(point: np.ndarray, path: np.ndarray) -> float:
+    best = math.inf
+    for a, b in itertools.pairwise(path):
+        ab = b - a
+        t = 0.0 if not ab.any() else float(np.clip((point - a) @ ab / (ab @ ab), 0.0, 1.0))
+        best = min(best, float(np.linalg.norm(point - (a + t * ab))))
+    return best
+
+
+@pytest.mark.parametrize("algorithm", ["dijkstra", "theta-star", "aco"])
+def test_every_algorithm_draws_its_raw_path(
+    app: ViewerApp, client: SyntheticClient, algorithm: str
+) -> None:
+    client.set_value(app.gui.algorithm, algorithm)
+    assert app.session.algorithm == algorithm and app.session.result.success
+    assert app.wait_rendered()
+    raw = app.scene.handle("/paths/raw")
+    assert raw is not None and len(raw.points) > 0
+    final = _segments_polyline(app.scene.handle("/paths/smoothed"))
+    np.testing.assert_allclose(final, app.session.result.path, atol=1e-5)
