@@ -285,15 +285,20 @@ def _with_plan_finished(events_fn: EventsFn) -> EventsFn:
     The final path is the raw path's cell centres (these algorithms do not smooth).
     """
 
-    def events(grid: GridMap, start: Cell, goal: Cell, **options: Any) -> Iterator[Event]:
+    def then_plan_finished(grid: GridMap, inner: Iterator[Event]) -> Iterator[Event]:
         finished: SearchFinished | None = None
-        for event in events_fn(grid, start, goal, **options):
+        for event in inner:
             if isinstance(event, SearchFinished):
                 finished = event
             yield event
         if finished is None:
             raise RuntimeError(f"{events_fn.__qualname__} ended without a SearchFinished event")
         yield from final_path_events(grid, finished, smoothing=False)
+
+    def events(grid: GridMap, start: Cell, goal: Cell, **options: Any) -> Iterator[Event]:
+        # Called here, not inside the generator, so that the module's own checks
+        # raise at ``planner.search(...)``, not at the first ``next()``.
+        return then_plan_finished(grid, events_fn(grid, start, goal, **options))
 
     events.__doc__ = events_fn.__doc__
     return events

@@ -353,3 +353,14 @@ def test_theta_star_and_aco_are_registered_and_end_with_plan_finished(algorithm:
     assert events[-1].path == tuple(grid.cell_center(c) for c in finished.raw_path)
     result = planner.plan(grid, (0, 0), (4, 3), algorithm, engine="reference", **options)
     assert result.algorithm == algorithm and result.raw_path == finished.raw_path
+
+
+def test_registered_modules_own_checks_raise_at_the_call() -> None:
+    if "aco" not in planner.ALGORITHMS:
+        pytest.skip("planner.aco not written yet")
+    from planner import aco
+
+    side = math.isqrt(aco.MAX_CELLS) + 1
+    big = GridMap(np.zeros((side, side), dtype=bool))
+    with pytest.raises(InvalidParameter, match="aco refuses"):
+        planner.search(big, (0, 0), (side - 1, side - 1), "aco")  # no next() needed
