@@ -6,6 +6,9 @@ import math
 
 import numpy as np
 import pytest
+from grid_queries import Query, queries
+from hypothesis import given
+from hypothesis import strategies as st
 
 import planner
 from planner.grid import GridMap
@@ -99,3 +102,14 @@ def test_plan_metrics_describe_the_final_path() -> None:
         assert result.metrics.expanded == int((result.record.expansion_index >= 0).sum())
         assert result.metrics.generated == int((result.record.state != 0).sum())
         assert result.metrics.time_s > 0.0
+
+
+@given(queries(max_side=18), st.booleans())
+def test_grid_paths_turn_in_multiples_of_45_degrees(query: Query, corner_cutting: bool) -> None:
+    grid, start, goal = query
+    result = planner.plan(grid, start, goal, "astar", corner_cutting=corner_cutting)
+    changes = [math.degrees(c) for c in heading_changes(result.path)]
+    turns = [c for c in changes if c > 1e-6]
+    assert all(min(abs(c - m) for m in (45.0, 90.0, 135.0)) < 1e-9 for c in turns)
+    assert result.metrics.turns == len(turns)
+    assert result.metrics.turn_angle_deg == pytest.approx(sum(turns), abs=1e-9)
