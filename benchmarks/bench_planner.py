@@ -439,7 +439,22 @@ def markdown(rows: Sequence[Row], compile_s: float, command: str, repeat: int) -
             f"| {'yes' if r.agree else 'NO'} |"
         )
     big = [r for r in rows if r.cells >= 1_000_000]
+
+    def span(selected: Sequence[Row], value: Callable[[Row], float]) -> str:
+        ratios = sorted(r.scipy / value(r) for r in selected)
+        return f"{ratios[0]:.2f}–{ratios[-1]:.2f}×" if ratios else "–"
+
+    moving = [r for r in rows if r.case.split(" ")[0] in MOVINGAI_MAPS]
     lines += [
+        "",
+        "Summary (SciPy ÷ ours, lowest–highest): on the 1000² maps "
+        f"`kernel` {span(big, lambda r: r.kernel)}, "
+        f"`astar` {span(big, lambda r: r.astar)}, "
+        f"`no-rec` {span(big, lambda r: r.astar_lean)}, "
+        f"`ia-star` {span(big, lambda r: r.ia_star)}; on the Moving AI scenarios "
+        f"`kernel` {span(moving, lambda r: r.kernel)}, "
+        f"`astar` {span(moving, lambda r: r.astar)}, "
+        f"`ia-star` {span(moving, lambda r: r.ia_star)}.",
         "",
         f"Kernel compilation (or cache load) by `planner.fast.warm_up()`: {compile_s:.2f} s, "
         "excluded from every time above. Building SciPy's graph costs "
