@@ -105,6 +105,16 @@ def test_rules_combine_over_every_obstacle_pattern() -> None:
 
 def test_child_rules_table_is_the_papers() -> None:
     assert CHILD_RULES == {2: (1, 3), 6: (5, 7), 8: (1, 7), 4: (3, 5)}
+    # Each diagonal's two sides are its cardinal neighbours (dx, 0) and (0, dy), and
+    # the rules remove exactly the diagonals an obstacle is a side of.
+    for move in MOVES:
+        if move.dx and move.dy:
+            sides = {POSITION[n] for n in move.sides}
+            assert sides == {(move.dx, 0), (0, move.dy)}
+        else:
+            assert move.sides == ()
+    for position, removed in CHILD_RULES.items():
+        assert set(removed) == {m.number for m in MOVES if position in m.sides}
 
 
 def test_off_map_counts_as_obstacle() -> None:
