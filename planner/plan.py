@@ -205,6 +205,51 @@ def _kernel_blocker(spec: AlgorithmSpec, options: dict[str, Any], should_stop: o
     return ""
 
 
+_WARM_KERNELS: set[str] = set()
+"""The ``planner.fast`` functions already compiled (or loaded from numba's cache) here."""
+
+
+def _warm_up(fast: ModuleType, kind: str | None, smoothing: bool) -> None:
+    """Compile the kernels a query needs once per process, before its clock starts.
+
+    numba compiles (or loads from its cache) a kernel on its first call, which
+    takes far longer than a search; ``time_s`` measures planning, not that.
+    Each kernel is run once on a 2×2 grid with the argument types every later
+    call uses.
+    """
+    tiny = GridMap(np.zeros((2, 2), dtype=np.bool_))
+    needed = ["kernel_best_first" if kind == "best-first" else "kernel_theta_star"]
+    if smoothing:
+        needed.append("kernel_smooth")
+    for name in needed:
+        if name in _WARM_KERNELS:
+            continue
+        for want_record in (True, False):
+            if name == "kernel_best_first":
+                fast.kernel_best_first(
+                    tiny,
+                    (0, 0),
+                    (1, 1),
+                    heuristic="euclidean",
+                    weight=1.0,
+                    corner_cutting=False,
+                    max_expansions=None,
+                    want_record=want_record,
+                )
+            elif name == "kernel_theta_star":
+                fast.kernel_theta_star(
+                    tiny,
+                    (0, 0),
+                    (1, 1),
+                    heuristic="euclidean",
+                    max_expansions=None,
+                    want_record=want_record,
+                )
+        if name == "kernel_smooth":
+            fast.kernel_smooth(tiny, ((0, 0), (1, 1)), 1.0, None)
+        _WARM_KERNELS.add(name)
+
+
 def _as_points(path: tuple[Point, ...]) -> npt.NDArray[np.float64]:
     return np.array(path, dtype=np.float64).reshape(-1, 2)
 
@@ -247,8 +292,9 @@ def plan(
         ``metrics.time_s`` is the wall time (``time.perf_counter``) of the
         search plus smoothing, the obstacle rate and weight included. On the
         reference engine that includes making the events (they are the
-        search) but not folding them into the record; validation is never
-        timed.
+        search) but not folding them into the record. Validation is never
+        timed, nor is the compilation of the kernel on its first use in a
+        process (done before the clock starts).
 
     Raises
     ------
@@ -340,6 +386,7 @@ def _plan_kernel(
     fast = _kernel_module()
     assert fast is not None  # _kernel_blocker checked it
     max_expansions = options.get("max_expansions")
+    _warm_up(fast, spec.kernel, bool(options.get("smoothing")))
     begin = time.perf_counter()
     if spec.kernel == "best-first":
         setup = setup_for(spec.name, grid, start, goal, options)
