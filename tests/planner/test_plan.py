@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import importlib
 import math
 
 import numpy as np
@@ -364,3 +365,13 @@ def test_registered_modules_own_checks_raise_at_the_call() -> None:
     big = GridMap(np.zeros((side, side), dtype=bool))
     with pytest.raises(InvalidParameter, match="aco refuses"):
         planner.search(big, (0, 0), (side - 1, side - 1), "aco")  # no next() needed
+
+
+@pytest.mark.skipif(not kernel_ready(), reason="planner.fast (the compiled kernel) not available")
+def test_kernel_is_compiled_before_the_clock_starts() -> None:
+    plan_module = importlib.import_module("planner.plan")  # planner.plan is the function
+
+    grid = small_grid()
+    result = planner.plan(grid, (0, 0), (4, 3), "ia-star", engine="kernel")
+    assert result.engine == "kernel"
+    assert {"kernel_best_first", "kernel_smooth"} <= plan_module._WARM_KERNELS
