@@ -10,6 +10,9 @@ two cannot share a bug:
   obstacle centre of the map and of the out-of-map ring, with no window and a
   different formula (perpendicular distance by the cross product where the
   foot falls on the segment, else the nearer end);
+- :func:`naive_smooth`: the bidirectional smoothing written straight from
+  ARCHITECTURE.md "Smoothing", every segment tested against every obstacle
+  centre with :func:`point_segment_distance`;
 - :func:`read_movingai_map` / :func:`read_scenarios`: a minimal, test-local
   reader of the Moving AI benchmark files (rows flipped to our bottom-up ``y``).
 """
@@ -143,6 +146,66 @@ def brute_force_clearance(
     across = np.abs((centres[:, 0] - ax) * uy - (centres[:, 1] - ay) * ux) / length
     inside = (along >= 0.0) & (along <= length)
     return float(np.where(inside, np.minimum(across, ends), ends).min())
+
+
+# -- smoothing -----------------------------------------------------------------------------------
+def naive_smooth(
+    blocked: BoolArray,
+    raw_path: list[tuple[int, int]],
+    k: float,
+    D: float,
+    resolution: float = 1.0,
+) -> list[tuple[float, float]]:
+    """Bidirectional smoothing from the written spec, slowly: no window, no shared code.
+
+    Step 1 keeps S, every cell where the move direction changes, and G. Each
+    pass lays candidates every ``k`` cells (along the dominant axis) on the
+    segments between its nodes, walks them greedily from the anchor while the
+    segment stays farther than ``D`` from every obstacle centre (map and ring),
+    and keeps the next candidate when not even that one is safe. The candidate
+    cut-off ``j·k < m − 1e-9`` is the reference's documented tolerance.
+    """
+    centres = obstacle_centres(blocked, resolution)
+
+    def safe(a: tuple[float, float], b: tuple[float, float]) -> bool:
+        return all(point_segment_distance((cx, cy), a, b) > D for cx, cy in centres)
+
+    def centre(cell: tuple[int, int]) -> tuple[float, float]:
+        return ((cell[0] + 0.5) * resolution, (cell[1] + 0.5) * resolution)
+
+    corners = [raw_path[0]]
+    for i in range(1, len(raw_path) - 1):
+        before = (raw_path[i][0] - raw_path[i - 1][0], raw_path[i][1] - raw_path[i - 1][1])
+        after = (raw_path[i + 1][0] - raw_path[i][0], raw_path[i + 1][1] - raw_path[i][1])
+        if before != after:
+            corners.append(raw_path[i])
+    if len(raw_path) > 1:
+        corners.append(raw_path[-1])
+
+    def one_pass(nodes: list[tuple[float, float]]) -> list[tuple[float, float]]:
+        candidates = [nodes[0]]
+        for index in range(len(nodes) - 1):
+            p, q = nodes[index], nodes[index + 1]
+            m = max(abs(q[0] - p[0]), abs(q[1] - p[1])) / resolution
+            j = 1
+            while j * k < m - 1e-9:
+                candidates.append(
+                    (p[0] + (q[0] - p[0]) * (j * k) / m, p[1] + (q[1] - p[1]) * (j * k) / m)
+                )
+                j += 1
+            candidates.append(q)
+        kept = [candidates[0]]
+        anchor = 0
+        while anchor < len(candidates) - 1:
+            reach = anchor
+            while reach + 1 < len(candidates) and safe(candidates[anchor], candidates[reach + 1]):
+                reach += 1
+            anchor = reach if reach > anchor else anchor + 1
+            kept.append(candidates[anchor])
+        return kept
+
+    forward = one_pass([centre(cell) for cell in corners])
+    return one_pass(forward[::-1])[::-1]
 
 
 # -- Moving AI files -----------------------------------------------------------------------------

@@ -10,7 +10,7 @@ import pytest
 from grid_queries import Query, queries
 from hypothesis import assume, given
 from hypothesis import strategies as st
-from oracles import brute_force_clearance, point_segment_distance
+from oracles import brute_force_clearance, naive_smooth, point_segment_distance
 
 import planner
 from planner.errors import InvalidParameter
@@ -234,3 +234,26 @@ def test_default_d_is_0_8_resolution() -> None:
         if isinstance(e, SmoothingStarted)
     )
     assert started.D == 0.4
+
+
+@given(
+    queries(max_side=14, max_density=0.35, resolutions=(1.0, 0.5)),
+    st.booleans(),
+    st.sampled_from([1.0, 0.5, 0.3, 1.5, 2.7]),
+    st.floats(1.0001, 2.8),
+)
+def test_smoothing_equals_the_naive_spec_implementation(
+    query: Query, corner_cutting: bool, k: float, d_factor: float
+) -> None:
+    grid, start, goal = query
+    # D in (r, 2r] plus an irrational nudge: no segment lands exactly at distance D,
+    # where the two implementations' different formulas may round differently.
+    D = grid.robot_radius * d_factor + 1e-7 * math.sqrt(2.0) * grid.resolution
+    result = planner.plan(
+        grid, start, goal, "astar", corner_cutting=corner_cutting, engine="reference"
+    )
+    assume(result.success)
+    ours = smooth_path(grid, result.raw_path, k=k, D=D)
+    naive = naive_smooth(grid.blocked, list(result.raw_path), k, D, grid.resolution)
+    assert len(ours) == len(naive)
+    np.testing.assert_allclose(np.array(ours), np.array(naive), atol=1e-9, rtol=0)
