@@ -408,7 +408,8 @@ def markdown(rows: Sequence[Row], compile_s: float, command: str, repeat: int) -
     lines = [
         "## planner",
         "",
-        f"Command: `{command}` ({stamp}, median of {repeat} runs after one warm-up run).",
+        f"Command: `{command}` ({stamp}; each time is the median of {repeat} interleaved "
+        "rounds, one call of every contender per round, after one warm-up call each).",
         "",
         f"Machine: {machine()}.",
         "",

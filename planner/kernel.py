@@ -59,15 +59,6 @@ SQRT2 = math.sqrt(2.0)
 MOVE_DX = np.array([-1, 0, 1, 1, 1, 0, -1, -1], dtype=np.int64)
 MOVE_DY = np.array([1, 1, 1, 0, -1, -1, -1, 0], dtype=np.int64)
 
-# For each 8-bit set of moves (bit k = move k of MOVE_DX/MOVE_DY), how many
-# there are and which, in increasing k: the loop over a cell's children walks
-# this list instead of testing all eight.
-MOVE_COUNT = np.array([bin(m).count("1") for m in range(256)], dtype=np.int64)
-MOVE_LIST = np.array(
-    [[k for k in range(8) if m >> k & 1] + [0] * (8 - bin(m).count("1")) for m in range(256)],
-    dtype=np.int64,
-)
-
 # Heuristic codes; planner.fast maps the names to these.
 H_ZERO = 0
 H_EUCLIDEAN = 1
@@ -190,28 +181,6 @@ def _sift_down(
     hs[pos] = s
     hn[pos] = node
     hpos[node] = pos
-
-
-@njit(cache=True)
-def _corner_rule(mask: int) -> int:
-    """The moves the no-corner-cutting rule keeps, given the free-move bits (Fig. 7).
-
-    Cardinal moves (bits 1, 3, 5, 7) are kept; a diagonal only when both
-    cardinal cells beside it are free: upper-left (0) needs up (1) and left
-    (7), upper-right (2) up and right (3), lower-right (4) right and down (5),
-    lower-left (6) down and left.
-    """
-    up = (mask >> 1) & 1
-    right = (mask >> 3) & 1
-    down = (mask >> 5) & 1
-    left = (mask >> 7) & 1
-    return (
-        0b10101010
-        | (up & left)
-        | ((up & right) << 2)
-        | ((right & down) << 4)
-        | ((down & left) << 6)
-    )
 
 
 @njit(cache=True)
