@@ -125,15 +125,19 @@ class ViewerApp:
         self._rendered_revision = -1
         self._renders = 0
         self._last_cursor_render = 0.0
+        self._changed_at = 0.0
         self._sync = threading.local()
 
-        self.scene = SceneView(self.server, self.session, self)
-        self.gui = GuiPanel(self.server, self.session, self)
+        try:
+            self.scene = SceneView(self.server, self.session, self)
+            self.gui = GuiPanel(self.server, self.session, self)
+            self._render(set(CHANGE_FLAGS))
+        except BaseException:
+            self.server.stop()  # no half-built server left listening
+            raise
         self._unsubscribe = self.session.subscribe(self._on_change)
         self.server.on_client_connect(self._on_client_connect)
         self.server.on_client_disconnect(self._on_client_disconnect)
-
-        self._render(set(CHANGE_FLAGS))
         self._thread = threading.Thread(
             target=self._run_render_loop, name="iastar-viewer-render", daemon=True
         )
@@ -154,32 +158,38 @@ class ViewerApp:
 
     # -- actions ----------------------------------------------------------------------------------
 
-    def act(self, client: viser.ClientHandle | None, action: Callable[[], T]) -> T | None:
+    def act(
+        self,
+        client: viser.ClientHandle | None,
+        action: Callable[[], T],
+        *,
+        on_refused: Callable[[], None] | None = None,
+    ) -> T | None:
         """Run one user action; show a refusal to ``client`` (to every tab if ``None``).
 
-        Returns the action's result, or ``None`` when it was refused. GUI inputs
-        are re-synchronised after a refusal, so a refused slider value snaps
-        back to the session's value. Assignments the viewer makes itself while
-        synchronising the GUI are not actions and are ignored here.
+        Returns the action's result, or ``None`` when it was refused. After a
+        refusal ``on_refused`` runs (the GUI uses it to snap the refused input
+        back to the session's value) and everything is redrawn. Assignments the
+        viewer makes itself while synchronising the GUI are not actions and are
+        ignored here.
         """
         if getattr(self._sync, "active", False):
             return None
         try:
             return action()
         except ValueError as error:  # SessionError, MapFormatError, PlannerError
-            title = _TITLES.get(type(error).__name__, "Refused")
-            for cls in type(error).__mro__:
-                if cls.__name__ in _TITLES:
-                    title = _TITLES[cls.__name__]
-                    break
+            title = next(
+                (_TITLES[cls.__name__] for cls in type(error).__mro__ if cls.__name__ in _TITLES),
+                "Refused",
+            )
             self.notify(client, title, str(error))
-            self.request_render(set(CHANGE_FLAGS))
-            return None
         except Exception as error:  # a bug: say so in the browser and in the log, keep serving
             LOG.error("viewer action failed:\n%s", traceback.format_exc())
             self.notify(client, "Internal error", f"{type(error).__name__}: {error}")
-            self.request_render(set(CHANGE_FLAGS))
-            return None
+        if on_refused is not None:
+            on_refused()
+        self.request_render(set(CHANGE_FLAGS))
+        return None
 
     def notify(self, client: viser.ClientHandle | None, title: str, body: str) -> None:
         """Show a notification to one tab, or to every tab when ``client`` is ``None``."""
@@ -230,6 +240,7 @@ class ViewerApp:
 
     def _on_change(self, change: Any) -> None:
         # Called by the session after its lock is released, on whatever thread acted.
+        self._changed_at = time.time()  # the clock viser stamps GUI input updates with
         parts = {name for name in CHANGE_FLAGS if getattr(change, name, False)}
         self.request_render(parts or {"cursor"})
 
@@ -278,7 +289,7 @@ class ViewerApp:
             with self.session.lock, self.server.atomic():
                 frame = self.session.frame()  # computed once: O(cells) on big maps
                 self.scene.render(parts, frame)
-                self.gui.sync(parts, frame)
+                self.gui.sync(parts, frame, self._changed_at)
         finally:
             self._sync.active = False
         with self._lock:

@@ -94,17 +94,22 @@ class GuiPanel:
         self._app = app
         self._param_handles: dict[str, Any] = {}
         self._param_algorithm: str | None = None
+        self._param_resolution: float | None = None
+        self._shown: dict[str, Any] = {}
+        self._key_by_handle: dict[int, str] = {}
+        self._forced: set[str] = set()
+        self._changed_at = 0.0
         gui = server.gui
         s = session
-        act = app.act
+        act = self._act
         # Folders are built in the issue's order; ``order=`` shows the debugger's own controls
         # (playback, editing, inspection) first in the panel.
 
         with gui.add_folder("Map", order=60):
             self.map_choice = gui.add_dropdown("Map", _map_choices(s), initial_value=_map_name(s))
-            self.map_choice.on_update(lambda e: act(e.client, lambda: s.load_map(e.target.value)))
+            self.map_choice.on_update(lambda e: act(e, lambda: s.load_map(e.target.value)))
             self.upload = gui.add_upload_button("Upload map", hint="Any format maps.load reads")
-            self.upload.on_upload(lambda e: act(e.client, lambda: s.load_upload(*_file(e))))
+            self.upload.on_upload(lambda e: act(e, lambda: s.load_upload(*_file(e))))
             self.export_format = gui.add_dropdown("Format", EXPORT_FORMATS, initial_value="txt")
             self.download = gui.add_button("Download map")
             self.download.on_click(
@@ -116,39 +121,37 @@ class GuiPanel:
                 self.random_density = gui.add_slider("Density", 0.0, 0.9, 0.01, 0.25)
                 self.random_seed = gui.add_number("Seed", 0, min=0, max=2**31 - 1, step=1)
                 self.random = gui.add_button("Random map")
-                self.random.on_click(lambda e: act(e.client, lambda: s.random_map(*self._random())))
+                self.random.on_click(lambda e: act(e, lambda: s.random_map(*self._random())))
             self.clear = gui.add_button("Clear obstacles")
-            self.clear.on_click(lambda e: act(e.client, s.clear_obstacles))
+            self.clear.on_click(lambda e: act(e, s.clear_obstacles))
             self.undo = gui.add_button("Undo")
-            self.undo.on_click(lambda e: act(e.client, s.undo))
+            self.undo.on_click(lambda e: act(e, s.undo))
             self.redo = gui.add_button("Redo")
-            self.redo.on_click(lambda e: act(e.client, s.redo))
+            self.redo.on_click(lambda e: act(e, s.redo))
 
         with gui.add_folder("Edit", order=20):
             self.edit_mode = gui.add_button_group("Edit mode", tuple(EDIT_MODE_LABELS.values()))
             self.edit_mode.on_click(
-                lambda e: act(e.client, lambda: s.set_edit_mode(EDIT_MODE_BY_LABEL[e.target.value]))
+                lambda e: act(e, lambda: s.set_edit_mode(EDIT_MODE_BY_LABEL[e.target.value]))
             )
             self.mode_text = gui.add_markdown(_mode_text(s))
             self.brush = gui.add_slider("Brush size", 1, MAX_BRUSH, 1, s.brush)
-            self.brush.on_update(lambda e: act(e.client, lambda: s.set_brush(int(e.target.value))))
+            self.brush.on_update(lambda e: act(e, lambda: s.set_brush(int(e.target.value))))
 
         with gui.add_folder("Planner", order=40):
             self.algorithm = gui.add_dropdown(
                 "Algorithm", _algorithm_names(), initial_value=s.algorithm
             )
-            self.algorithm.on_update(
-                lambda e: act(e.client, lambda: s.set_algorithm(e.target.value))
-            )
+            self.algorithm.on_update(lambda e: act(e, lambda: s.set_algorithm(e.target.value)))
             self._param_folder = gui.add_folder("Options")
             self.rate_text = gui.add_markdown(_rate_text(s))
             self.compare = gui.add_checkbox("Compare with A*", s.compare)
-            self.compare.on_update(lambda e: act(e.client, lambda: s.set_compare(e.target.value)))
+            self.compare.on_update(lambda e: act(e, lambda: s.set_compare(e.target.value)))
             self.color_mode = gui.add_dropdown(
                 "Colour by", tuple(COLOR_MODE_LABELS.values()), initial_value="open / closed"
             )
             self.color_mode.on_update(
-                lambda e: act(e.client, lambda: app.scene.set_color_mode(_color_mode(e)))
+                lambda e: act(e, lambda: app.scene.set_color_mode(_color_mode(e)))
             )
             self.band = gui.add_checkbox("Safety band", False)
             self.band.on_update(lambda e: app.scene.set_overlays(band=e.target.value))
@@ -157,13 +160,13 @@ class GuiPanel:
 
         with gui.add_folder("Playback", order=10):
             self.step = gui.add_button("Step")
-            self.step.on_click(lambda e: act(e.client, lambda: s.step(1)))
+            self.step.on_click(lambda e: act(e, lambda: s.step(1)))
             self.step10 = gui.add_button("Step ×10")
-            self.step10.on_click(lambda e: act(e.client, lambda: s.step(10)))
+            self.step10.on_click(lambda e: act(e, lambda: s.step(10)))
             self.play = gui.add_button("Play")
-            self.play.on_click(lambda e: act(e.client, s.play))
+            self.play.on_click(lambda e: act(e, s.play))
             self.pause = gui.add_button("Pause")
-            self.pause.on_click(lambda e: act(e.client, s.pause))
+            self.pause.on_click(lambda e: act(e, s.pause))
             self.speed = gui.add_slider(
                 "Speed",
                 0,
@@ -173,15 +176,13 @@ class GuiPanel:
                 marks=((0, "1/s"), (6, "100/s"), (9, "1k/s"), (len(SPEEDS) - 1, "max")),
                 hint="Expansions per second; the last stop plays as fast as possible",
             )
-            self.speed.on_update(
-                lambda e: act(e.client, lambda: s.set_speed(SPEEDS[int(e.target.value)]))
-            )
+            self.speed.on_update(lambda e: act(e, lambda: s.set_speed(SPEEDS[int(e.target.value)])))
             self.run_to_end = gui.add_button("Run to end")
-            self.run_to_end.on_click(lambda e: act(e.client, s.run_to_end))
+            self.run_to_end.on_click(lambda e: act(e, s.run_to_end))
             self.reset = gui.add_button("Reset")
-            self.reset.on_click(lambda e: act(e.client, s.reset))
+            self.reset.on_click(lambda e: act(e, s.reset))
             self.timeline = gui.add_slider("Timeline", 0, max(1, s.timeline_length), 1, s.cursor)
-            self.timeline.on_update(lambda e: act(e.client, lambda: s.seek(int(e.target.value))))
+            self.timeline.on_update(lambda e: act(e, lambda: s.seek(int(e.target.value))))
             self.progress = gui.add_markdown(_progress_text(s))
 
         with gui.add_folder("Inspect", order=30):
@@ -220,6 +221,8 @@ class GuiPanel:
         for handle in self._param_handles.values():
             handle.remove()
         self._param_handles = {}
+        for key in [key for key in self._shown if key.startswith("param:")]:
+            del self._shown[key]
         options = s.options
         grid = s.grid
         with self._param_folder:
@@ -232,10 +235,11 @@ class GuiPanel:
                 self._param_handles[info.name] = handle
                 handle.on_update(self._param_callback(info.name))
         self._param_algorithm = s.algorithm
+        self._param_resolution = grid.resolution
 
     def _param_callback(self, name: str) -> Callable[[Any], None]:
-        s, act = self._session, self._app.act
-        return lambda e: act(e.client, lambda: s.set_option(name, _param_value(e.target.value)))
+        s, act = self._session, self._act
+        return lambda e: act(e, lambda: s.set_option(name, _param_value(e.target.value)))
 
     def _make_param(self, info: ParamInfo, value: Any, grid: Any) -> Any:
         gui = self._server.gui
@@ -280,32 +284,38 @@ class GuiPanel:
 
     # -- keeping the controls in step with the session ------------------------------------------
 
-    def sync(self, parts: set[str], frame: Frame | None = None) -> None:
+    def sync(self, parts: set[str], frame: Frame | None = None, changed_at: float = 0.0) -> None:
         """Copy the session's state into the controls (called on the render thread).
 
         The app marks this as synchronisation, so the callbacks these assignments
-        trigger do not act on the session again.
+        trigger do not act on the session again. An input is assigned only when
+        the session's value changed since it was last shown, and not if a tab
+        changed that input after ``changed_at`` (the time of the session's last
+        change, ``time.time()``): that value's callback has not reached the
+        session yet, and the session's older value must not overwrite it. A
+        refused input is always snapped back (:meth:`_forget`).
         """
+        self._changed_at = changed_at
         s = self._session
         with s.lock:
-            if self._param_algorithm != s.algorithm:
+            if self._param_algorithm != s.algorithm or self._param_resolution != s.grid.resolution:
                 self._build_params()
-            _set(self.algorithm, s.algorithm)
+            self._show("algorithm", self.algorithm, s.algorithm)
             options = s.options
             for name, handle in self._param_handles.items():
                 value = options.get(name)
                 if value is None and name == "D":
                     value = 0.8 * s.grid.resolution
                 if value is not None:
-                    _assign(handle, value)
+                    self._show(f"param:{name}", handle, value)
             choices = _map_choices(s)
             if tuple(self.map_choice.options) != choices:
                 self.map_choice.options = choices
-            _set(self.map_choice, _map_name(s))
+            self._show("map", self.map_choice, _map_name(s))
             self.mode_text.content = _mode_text(s)
-            _set(self.brush, s.brush)
-            _set(self.compare, s.compare)
-            _set(self.speed, _speed_index(s.speed))
+            self._show("brush", self.brush, s.brush)
+            self._show("compare", self.compare, s.compare)
+            self._show("speed", self.speed, _speed_index(s.speed))
             self.undo.disabled = not s.can_undo
             self.redo.disabled = not s.can_redo
             self.play.disabled = s.playing
@@ -313,11 +323,33 @@ class GuiPanel:
             length = max(1, s.timeline_length)
             if self.timeline.max != length:
                 self.timeline.max = length
-            _set(self.timeline, min(s.cursor, length))
+            self._show("timeline", self.timeline, min(s.cursor, length))
             self.progress.content = _progress_text(s, frame)
             self.rate_text.content = _rate_text(s)
             self.inspect_text.content = _inspect_text(s)
             self.measures_text.content = _measures_text(s)
+
+    def _act(self, event: Any, action: Callable[[], Any]) -> Any:
+        """Run ``action`` for the tab behind ``event``; if refused, that input snaps back."""
+        return self._app.act(event.client, action, on_refused=lambda: self._forget(event.target))
+
+    def _forget(self, handle: Any) -> None:
+        # The next sync re-assigns this one input: its refused value must not stay on screen.
+        # Only this one, so another input a tab has just changed is not overwritten meanwhile.
+        key = self._key_by_handle.get(id(handle))
+        if key is not None:
+            self._forced.add(key)
+
+    def _show(self, key: str, handle: Any, value: Any) -> None:
+        self._key_by_handle[id(handle)] = key
+        if key in self._forced:
+            self._forced.discard(key)
+        elif key in self._shown and self._shown[key] == value:
+            return
+        elif handle.update_timestamp > self._changed_at:
+            return  # a tab's newer value is on its way to the session
+        _assign(handle, value)
+        self._shown[key] = value
 
     def _random(self) -> tuple[int, int, float, int]:
         return (
@@ -329,11 +361,6 @@ class GuiPanel:
 
 
 # -- text and value helpers ---------------------------------------------------------------------
-
-
-def _set(handle: Any, value: Any) -> None:
-    # viser types ``value`` as read-only on some handle classes; assignment is its documented API.
-    handle.value = value
 
 
 def _assign(handle: Any, value: Any) -> None:
