@@ -239,7 +239,7 @@ class GuiPanel:
 
     def _param_callback(self, name: str) -> Callable[[Any], None]:
         s, act = self._session, self._act
-        return lambda e: act(e, lambda: s.set_option(name, _param_value(e.target.value)))
+        return lambda e: act(e, lambda: s.set_option(name, e.target.value))
 
     def _make_param(self, info: ParamInfo, value: Any, grid: Any) -> Any:
         gui = self._server.gui
@@ -382,16 +382,14 @@ def _typed(info: ParamInfo, value: Any) -> Any:
     return round(value) if info.kind == "int" else float(value)
 
 
-def _param_value(value: Any) -> Any:
-    # Whole floats from a slider stay floats; the ParamInfo check converts ints where declared.
-    return value
-
-
 def _slider_range(info: ParamInfo, grid: Any) -> tuple[Any, Any, Any]:
     step = info.step if info.step is not None else (1 if info.kind == "int" else 0.01)
     low = info.minimum
     high = info.maximum
     if info.name == "D":
+        # D is in metres: on fine maps (ROS, 0.05 m cells) the step shrinks with the cell, so
+        # the default 0.8·res and the bound r = res/√2 both fall on slider stops.
+        step = step * min(1.0, float(grid.resolution))
         radius = float(grid.robot_radius)
         # The smallest slider stop strictly above r (Eq. 13: D > r).
         low = math.floor(radius / step + 1.0 + 1e-9) * step

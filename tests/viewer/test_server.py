@@ -693,3 +693,16 @@ def test_every_algorithm_draws_its_raw_path(
     assert raw is not None and len(raw.points) > 0
     final = _segments_polyline(app.scene.handle("/paths/smoothed"))
     np.testing.assert_allclose(final, app.session.result.path, atol=1e-5)
+
+
+def test_d_slider_follows_a_fine_resolution() -> None:
+    grid = GridMap(_wall_grid().occupancy, resolution=0.05)
+    app = ViewerApp(port=0, session=Session(grid=grid, start=START, goal=GOAL))
+    try:
+        slider = app.gui.params["D"]
+        radius = 0.05 / math.sqrt(2)
+        assert radius < slider.min <= radius + slider.step + 1e-12
+        assert slider.value == pytest.approx(0.04)  # the default 0.8·res, not clamped
+        assert app.session.safety_distance == pytest.approx(0.04)
+    finally:
+        app.stop()
