@@ -1,9 +1,9 @@
 """One end-to-end test in a real browser: Debian's chromium driven by Playwright (issue 4).
 
-The page is loaded from a real viewer; the test clicks "Step" and a cell, and
-checks that the server saw both (server-side ``threading.Event`` waits, not
-screenshots) and that the client's scene tree (``window.__viserSceneTree``)
-holds the map, path and marker nodes.
+The page is loaded from a real viewer; the test clicks "Step" and a cell and
+drags S with the mouse, and checks that the server saw all three (server-side
+``threading.Event`` waits, not screenshots) and that the client's scene tree
+(``window.__viserSceneTree``) holds the map, path and marker nodes.
 
 It runs when chromium and Playwright are present. With ``CI=true`` or
 ``IASTAR_REQUIRE_BROWSER=1`` it must run: a missing browser is then a failure,
@@ -25,6 +25,7 @@ import numpy as np
 import pytest
 
 from planner.grid import GridMap
+from viewer import picking
 from viewer.app import ViewerApp
 from viewer.session import Change, Session
 
@@ -103,6 +104,7 @@ def test_page_loads_step_and_click_reach_the_server(browser: Any) -> None:
     connected = threading.Event()
     stepped = threading.Event()
     inspected = threading.Event()
+    moved = threading.Event()
     app.server.on_client_connect(lambda client: connected.set())
 
     def on_change(change: Change) -> None:
@@ -110,6 +112,8 @@ def test_page_loads_step_and_click_reach_the_server(browser: Any) -> None:
             stepped.set()
         if change.inspect and session.inspected is not None:
             inspected.set()
+        if change.markers and session.start != (1, 1):
+            moved.set()
 
     session.subscribe(on_change)
     page = browser.new_page(viewport={"width": 640, "height": 400})
@@ -137,6 +141,31 @@ def test_page_loads_step_and_click_reach_the_server(browser: Any) -> None:
         assert inspected.is_set(), "the server never saw a click on a cell"
         info = session.inspected
         assert info is not None and session.grid.in_bounds(info.cell)
+
+        # Drag S with the mouse from its sphere to the cell (5, 6), through the tab's own camera.
+        camera = next(iter(app.server.get_clients().values())).camera
+        start = np.asarray(app.scene.handle("/markers/start").position, dtype=np.float64)
+
+        def pixel(world: tuple[float, float, float]) -> tuple[float, float]:
+            screen, _ = picking.project_points(
+                np.array([world]),
+                tuple(camera.position),
+                tuple(camera.wxyz),
+                camera.fov,
+                camera.aspect,
+            )
+            return box["x"] + screen[0, 0] * box["width"], box["y"] + screen[0, 1] * box["height"]
+
+        grab, drop = pixel(tuple(start)), pixel((5.5, 6.5, float(start[2])))
+        page.mouse.move(*grab)
+        page.mouse.down()
+        for i in range(1, 16):  # viser sends drag updates at ~20 Hz
+            f = i / 15
+            page.mouse.move(grab[0] + (drop[0] - grab[0]) * f, grab[1] + (drop[1] - grab[1]) * f)
+            time.sleep(0.05)
+        page.mouse.up()
+        assert moved.wait(30), "the server never saw the drag of S end"
+        assert session.start == (5, 6)
 
         page.get_by_role("button", name="Run to end", exact=True).dispatch_event("click")
         deadline = time.monotonic() + 30
