@@ -1,7 +1,8 @@
 """One end-to-end test in a real browser: Debian's chromium driven by Playwright (issue 4).
 
-The page is loaded from a real viewer; the test clicks "Step" and a cell and
-drags S with the mouse, and checks that the server saw all three (server-side
+The page is loaded from a real viewer; the test clicks "Step" and a cell, drags
+S with the mouse and shift-drags a rectangle of obstacles, and checks that the
+server saw each of them (server-side
 ``threading.Event`` waits, not screenshots) and that the client's scene tree
 (``window.__viserSceneTree``) holds the map, path and marker nodes.
 
@@ -166,6 +167,33 @@ def test_page_loads_step_and_click_reach_the_server(browser: Any) -> None:
         page.mouse.up()
         assert moved.wait(30), "the server never saw the drag of S end"
         assert session.start == (5, 6)
+
+        # Shift + drag a rectangle in "Add obstacles" mode paints the cells under it.
+        page.get_by_role("button", name="Add obstacles", exact=True).dispatch_event("click")
+        deadline = time.monotonic() + 30
+        while session.edit_mode != "add" and time.monotonic() < deadline:
+            time.sleep(0.05)
+        before = session.grid.occupancy.copy()
+        # Left of the view's centre: the GUI panel covers the right of a 640-pixel page.
+        corner_a, corner_b = pixel((1.2, 8.2, 0.0)), pixel((4.8, 10.8, 0.0))
+        page.keyboard.down("Shift")
+        page.mouse.move(*corner_a)
+        page.mouse.down()
+        for i in range(1, 11):
+            f = i / 10
+            page.mouse.move(
+                corner_a[0] + (corner_b[0] - corner_a[0]) * f,
+                corner_a[1] + (corner_b[1] - corner_a[1]) * f,
+            )
+            time.sleep(0.03)
+        page.mouse.up()
+        page.keyboard.up("Shift")
+        deadline = time.monotonic() + 30
+        while not (session.grid.occupancy & ~before).any() and time.monotonic() < deadline:
+            time.sleep(0.05)
+        ys, xs = np.nonzero(session.grid.occupancy & ~before)
+        assert len(xs) > 0, "the server never saw the shift-drag rectangle"
+        assert xs.min() >= 0 and xs.max() <= 5 and ys.min() >= 7 and ys.max() <= 11
 
         page.get_by_role("button", name="Run to end", exact=True).dispatch_event("click")
         deadline = time.monotonic() + 30
