@@ -331,13 +331,34 @@ def kernel_trace_best_first(
         ("expanded", cell, g, h, f, parent, index, open_size)
 
     the fields of ``NodeOpened``, ``NodeImproved`` and ``NodeExpanded`` in
-    their declared order. The log holds up to ``9·H·W + 1`` events, so keep
-    the grid small.
+    their declared order.
+
+    Raises
+    ------
+    InvalidParameter
+        The map has more than :data:`TRACE_MAX_CELLS` cells (the kernel
+        reserves room for 17 events per cell), and everything
+        :func:`kernel_best_first` raises.
     """
+    _check_trace_size(grid)
     out = _run_best_first(
         grid, start, goal, heuristic, weight, corner_cutting, max_expansions, want_record, True
     )
     return _events(out, grid.width)
+
+
+TRACE_MAX_CELLS = 100_000
+"""Largest map the trace functions accept: the kernel reserves 17 events per cell."""
+
+
+def _check_trace_size(grid: GridMap) -> None:
+    cells = grid.width * grid.height
+    if cells > TRACE_MAX_CELLS:
+        raise InvalidParameter(
+            f"the kernel trace is for tests and small maps: {grid.width}×{grid.height} = "
+            f"{cells} cells exceeds {TRACE_MAX_CELLS}; use planner.search(...) for the events "
+            "of a large map, or kernel_best_first for its record."
+        )
 
 
 def _events(out: tuple, width: int) -> list[tuple[object, ...]]:
@@ -432,6 +453,7 @@ def kernel_trace_theta_star(
     The extra tuples are ``("los", a, b, visible)``, the fields of
     ``LineOfSightChecked``.
     """
+    _check_trace_size(grid)
     out = _run_best_first(
         grid, start, goal, heuristic, 1.0, False, max_expansions, False, True, True
     )

@@ -76,3 +76,21 @@ def test_smoothing_checks_k_d_and_path() -> None:
         kernel_smooth(GRID, path, 1.0, 0.5)  # r = 1/√2 ≈ 0.707 at 1 m cells (Eq. 13)
     with pytest.raises(InvalidParameter, match="empty"):
         kernel_smooth(GRID, (), 1.0, None)
+
+
+def test_trace_refuses_large_maps() -> None:
+    from planner.fast import TRACE_MAX_CELLS, kernel_trace_best_first, kernel_trace_theta_star
+
+    big = GridMap(np.zeros((1, TRACE_MAX_CELLS + 1), dtype=bool))
+    with pytest.raises(InvalidParameter, match=str(TRACE_MAX_CELLS + 1)):
+        kernel_trace_best_first(
+            big,
+            (0, 0),
+            (5, 0),
+            heuristic="zero",
+            weight=1.0,
+            corner_cutting=True,
+            max_expansions=None,
+        )
+    with pytest.raises(InvalidParameter, match=r"planner\.search"):
+        kernel_trace_theta_star(big, (0, 0), (5, 0), heuristic="euclidean", max_expansions=None)
