@@ -23,7 +23,6 @@ Processes 2024, 12(5), 855, §4, Tables 1–6. DOI: 10.3390/pr12050855
 
 from __future__ import annotations
 
-import itertools
 import math
 from collections.abc import Sequence
 
@@ -39,6 +38,10 @@ PointsLike = Sequence[Sequence[float]] | npt.NDArray[np.float64]
 """Points ``(x, y)`` in metres: a sequence of pairs or an ``(M, 2)`` array."""
 
 
+def _as_array(points: PointsLike) -> npt.NDArray[np.float64]:
+    return np.asarray(points, dtype=np.float64).reshape(-1, 2)
+
+
 def path_length(points: PointsLike) -> float:
     """Sum of the segment lengths of a polyline, in metres (0 for fewer than two points).
 
@@ -47,32 +50,27 @@ def path_length(points: PointsLike) -> float:
     >>> path_length([(0.0, 0.0), (3.0, 4.0), (3.0, 5.0)])
     6.0
     """
-    total = 0.0
-    for a, b in itertools.pairwise(points):
-        total += math.hypot(float(b[0]) - float(a[0]), float(b[1]) - float(a[1]))
-    return total
+    steps = np.diff(_as_array(points), axis=0)
+    return float(np.hypot(steps[:, 0], steps[:, 1]).sum())
 
 
 def heading_changes(points: PointsLike) -> list[float]:
     """The absolute heading change at each interior vertex, in radians, in ``[0, π]``.
 
-    Zero-length segments are skipped (a repeated point has no heading).
+    Zero-length segments are skipped (a repeated point has no heading). Vectorised
+    with numpy because grid paths on 512×512 maps have thousands of vertices, and
+    a Python loop here cost more than the compiled search itself.
 
     Examples
     --------
     >>> [round(math.degrees(c)) for c in heading_changes([(0, 0), (1, 0), (2, 1), (2, 2)])]
     [45, 45]
     """
-    headings: list[float] = []
-    for a, b in itertools.pairwise(points):
-        dx, dy = float(b[0]) - float(a[0]), float(b[1]) - float(a[1])
-        if dx != 0.0 or dy != 0.0:
-            headings.append(math.atan2(dy, dx))
-    changes = []
-    for before, after in itertools.pairwise(headings):
-        change = abs(after - before) % (2.0 * math.pi)
-        changes.append(min(change, 2.0 * math.pi - change))
-    return changes
+    steps = np.diff(_as_array(points), axis=0)
+    steps = steps[(steps != 0.0).any(axis=1)]
+    headings = np.arctan2(steps[:, 1], steps[:, 0])
+    change = np.abs(np.diff(headings)) % (2.0 * math.pi)
+    return [float(c) for c in np.minimum(change, 2.0 * math.pi - change)]
 
 
 def count_turns(points: PointsLike) -> int:
@@ -122,11 +120,12 @@ def compute_metrics(time_s: float, expanded: int, generated: int, path: PointsLi
     >>> metrics.length_m, metrics.turns, metrics.turn_angle_deg
     (2.0, 1, 90.0)
     """
+    turns = [change for change in heading_changes(path) if change > TURN_TOLERANCE_RAD]
     return Metrics(
         time_s=float(time_s),
         expanded=int(expanded),
         generated=int(generated),
         length_m=path_length(path),
-        turns=count_turns(path),
-        turn_angle_deg=turn_angle_deg(path),
+        turns=len(turns),
+        turn_angle_deg=math.degrees(sum(turns)),
     )
