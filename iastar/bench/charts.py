@@ -348,6 +348,8 @@ def ablation_chart(records: list[RunRecord], out: Path, variants: Sequence[str])
             xs = [i + (slot - (len(families) - 1) / 2) * width for i in range(len(shown))]
             axis.bar(xs, [math.nan if c is None else c for c in changes], width, label=family)
         axis.axhline(0, color="black", linewidth=0.6)
+        if measure == "time_s":  # per-node P costs thousands of percent: keep the rest visible
+            axis.set_yscale("symlog", linthresh=10)
         axis.set_title(paper.MEASURE_TITLES[measure])
         axis.set_xticks(range(len(shown)))
         axis.set_xticklabels(shown, rotation=40, ha="right", fontsize=7)

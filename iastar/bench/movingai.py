@@ -24,7 +24,8 @@ from collections.abc import Callable, Sequence
 from pathlib import Path
 from typing import Any
 
-from iastar.bench.compare import mean
+from iastar.bench.compare import mean, mean_change, paired
+from iastar.bench.paper_data import ABSTRACT_CLAIMS, MEASURE_TITLES, format_change
 from iastar.bench.records import MapSource, Query, RunRecord, Variant, cell
 from iastar.bench.runner import Execution
 from iastar.bench.suite import BenchConfig, Suite, SuiteOutput, SuitePlan, register
@@ -406,7 +407,7 @@ def tabulate(
         )
         for r in mismatches[:50]
     ]
-    tables = [check, maps_table, bands]
+    tables = [check, _claims_table(records, names), maps_table, bands]
     if mismatch_rows:
         tables.append(
             Table(
@@ -426,6 +427,57 @@ def tabulate(
             )
         )
     return SuiteOutput(tables=(*tables, buckets_table), summary=tuple(summary))
+
+
+CLAIM_MEASURES = ("time_s", "expanded", "length_m", "turns", "turn_angle_deg")
+
+
+def _claims_table(records: list[RunRecord], names: list[tuple[int, str]]) -> Table:
+    """The paper's claims tested here: IA* (and Theta*) against A*, in the paper's average form."""
+    rows: list[tuple[Value, ...]] = []
+    groups: list[tuple[str, list[RunRecord]]] = [
+        (name, [r for r in records if r.map_index == index]) for index, name in names
+    ]
+    groups.append(("all maps", records))
+    for label, subset in groups:
+        for variant in ("IA*", "Theta*"):
+            changes = [format_change(mean_change(subset, variant, "A*", m)) for m in CLAIM_MEASURES]
+            rows.append((label, variant, len(paired(subset, variant, "A*", "length_m")), *changes))
+    for variant in ("IA*", "Theta*"):
+        # Every map counts once, however many scenarios its file has.
+        per_map = [
+            mean(
+                [
+                    change
+                    for _, subset in groups[:-1]
+                    if (change := mean_change(subset, variant, "A*", m)) is not None
+                ]
+            )
+            for m in CLAIM_MEASURES
+        ]
+        rows.append(
+            ("mean of the maps", variant, len(groups) - 1, *(format_change(c) for c in per_map))
+        )
+    notes = [
+        "The paper's form: the mean over scenarios of (X − A*) / A*, A* here without corner "
+        "cutting (the benchmark's rule, so its lengths are the optima); scenarios where A* "
+        "has 0 turns (or 0 length) have no defined change and are left out of that column.",
+    ]
+    if any(name.startswith("maze512-1-") for _, name in names):
+        notes.append(
+            "maze512-1-0 (12,120 of the 34,290 scenarios of the shared folder) has 1-cell "
+            "corridors: every path is the same there, so 'all maps' (per scenario) is pulled "
+            "toward 0 %; 'mean of the maps' weighs every map once."
+        )
+    quoted = [format_change(ABSTRACT_CLAIMS[m]) for m in CLAIM_MEASURES]
+    rows.append(("paper (abstract, Table 3)", "IA*", 5, *quoted))
+    return Table(
+        name="movingai_claims",
+        title="The paper's claims on the Moving AI maps: mean change per scenario against A*",
+        columns=("map", "algorithm", "scenarios", *(MEASURE_TITLES[m] for m in CLAIM_MEASURES)),
+        rows=tuple(rows),
+        notes=tuple(notes),
+    )
 
 
 def _charts(plan: SuitePlan, records: list[RunRecord], out: Path) -> list[Path]:
