@@ -429,8 +429,15 @@ def best_first(
             ny = y + dy
             new_parent = node
             visible = False
+            path2_g = 0.0
             if px >= 0:
                 # Theta* modification (path 2): the expanded cell's parent may see the child.
+                # Skip the walk when neither path could improve an open child
+                # (theta_star.py, Notes 4), exactly as the generator does.
+                path2_g = g[p] + heuristic_m(H_EUCLIDEAN, px, py, nx, ny, res)
+                path1_g = g_node + (diagonal if diagonal_move else res)
+                if state[child] == S_OPEN and not path2_g < g[child] and not path1_g < g[child]:
+                    continue
                 visible = line_of_sight(blocked, px, py, nx, ny)
                 if want_trace:
                     ev_kind[ne] = EV_LOS
@@ -439,7 +446,7 @@ def best_first(
                     ev_index[ne] = 1 if visible else 0
                     ne += 1
             if visible:
-                new_g = g[p] + heuristic_m(H_EUCLIDEAN, px, py, nx, ny, res)
+                new_g = path2_g
                 new_parent = p
             elif diagonal_move:
                 new_g = g_node + diagonal

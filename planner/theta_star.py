@@ -172,7 +172,10 @@ def theta_star_events(
     4. For each child ``c`` of ``s`` in the move order 1..8 that is on the
        map, free, not closed and allowed by the no-corner-cutting rule:
 
-       * **Theta* modification.** If ``s`` has a parent ``p``, test
+       * **Theta* modification.** If ``s`` has a parent ``p``: when ``c`` is
+         already in OPEN and neither candidate below (path 2 ``g(p) + d(p, c)``,
+         path 1 ``g(s) + step``) is ``< g(c)``, skip ``c`` without a line-of-sight
+         test (whatever ``p`` sees, nothing would change); otherwise test
          ``line_of_sight(blocked, p, c)`` and yield ``LineOfSightChecked(p, c)``.
          If visible, the candidate is path 2: ``new_g = g(p) + d(p, c)``,
          parent ``p``, where ``d(p, c) = res * math.sqrt(dx*dx + dy*dy)`` for
@@ -259,15 +262,21 @@ def _theta_star(
             if c in closed:
                 continue
             # Theta* modification: try the straight segment from s's parent (path 2).
+            path1_g = g_s + res * move.cost
             visible = False
             if p is not None:
+                path2_g = g[p] + euclidean(p, c, res)
+                if c in g and not path2_g < g[c] and not path1_g < g[c]:
+                    # Neither path can improve c, so what p sees does not matter: skip
+                    # the line-of-sight walk, the costliest step of Theta* on open maps.
+                    continue
                 visible = line_of_sight(blocked, p, c)
                 yield LineOfSightChecked(p, c, visible)
             if p is not None and visible:
-                new_g = g[p] + euclidean(p, c, res)
+                new_g = path2_g
                 new_parent = p
             else:
-                new_g = g_s + res * move.cost
+                new_g = path1_g
                 new_parent = s
             seen = c in g
             if seen and not new_g < g[c]:
