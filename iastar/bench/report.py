@@ -252,8 +252,8 @@ def _section_markdown(out: Path, section: Section) -> list[str]:
         "",
     ]
     lines.append(
-        f"Ran {execution.queries_done} of {execution.queries_total} queries "
-        f"({len(execution.records)} runs) in {execution.wall_s:.1f} s on "
+        f"Ran {execution.queries_done:,} of {execution.queries_total:,} queries "
+        f"({len(execution.records):,} runs) in {execution.wall_s:.1f} s on "
         f"{execution.workers} worker(s), {execution.cpu_s:.1f} CPU s"
         + (" — **interrupted**" if execution.interrupted else "")
         + "."
