@@ -128,11 +128,12 @@ def test_ctrl_c_with_workers_writes_the_report(tmp_path: Path, small_dir: Path) 
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     process = subprocess.Popen(
         [sys.executable, "-m", "iastar.cli", "bench", "movingai", "--dir", str(small_dir),
-         "--workers", "2", "--out", str(out), "--no-charts", "--no-progress"],
+         "--workers", "2", "--repeats", "3", "--out", str(out), "--no-charts", "--no-progress"],
         cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
-    # Let it start the workers and finish a few chunks (the whole run takes far longer).
-    time.sleep(8)
+    # Let it start the workers and get into its chunks; with 3 repeats the whole run takes
+    # about a minute of both cores, so it is surely still running.
+    time.sleep(7)
     process.send_signal(signal.SIGINT)
     _, stderr = process.communicate(timeout=120)
     assert process.returncode == 130, stderr
