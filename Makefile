@@ -5,7 +5,7 @@ BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
 ARGS   ?=
 
-.PHONY: view test lint typecheck unit slow bench install clean
+.PHONY: view test lint typecheck unit slow bench bench-viewer reproduce install clean
 
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
@@ -36,8 +36,18 @@ unit: $(STAMP)
 slow: $(STAMP)
 	$(BIN)/python -m pytest -q --run-slow $(ARGS)
 
+## Planner speed against SciPy's Dijkstra and pyastar2d (writes benchmarks/RESULTS.md).
 bench: $(STAMP)
 	$(BIN)/python benchmarks/bench_planner.py $(ARGS)
+
+## Viewer latency, load time and playback rate (writes benchmarks/RESULTS.md).
+bench-viewer: $(STAMP)
+	$(BIN)/python benchmarks/bench_viewer.py $(ARGS)
+
+## The paper's tables and the Moving AI claims, as committed in docs/results/ (~15 min).
+reproduce: $(STAMP)
+	$(BIN)/iastar bench paper --out docs/results/paper
+	$(BIN)/iastar bench movingai --out docs/results/movingai
 
 clean:
 	rm -rf $(VENV) .pytest_cache .mypy_cache .ruff_cache .hypothesis
