@@ -24,12 +24,14 @@ import threading
 import time
 import traceback
 from collections.abc import Callable
+from dataclasses import fields
 from typing import TYPE_CHECKING, Any, TypeVar
 
 import viser
 
 from viewer.gui import GuiPanel
 from viewer.scene import SceneView
+from viewer.session import Change
 
 if TYPE_CHECKING:
     from viewer.session import Session
@@ -44,18 +46,12 @@ DEFAULT_MAP = "paper-exp1"
 STREAM_HZ = 20.0
 """Most scene updates per second for cursor-only changes (playback, scrubbing)."""
 
-CHANGE_FLAGS = (
-    "map",
-    "markers",
-    "search",
-    "cursor",
-    "compare",
-    "inspect",
-    "options",
-    "mode",
-    "history",
-)
-"""The ``Change`` flags the session reports; each names a part of the scene or GUI to redraw."""
+CHANGE_FLAGS: tuple[str, ...] = tuple(f.name for f in fields(Change))
+"""The ``Change`` flags the session reports; each names a part of the scene or GUI to redraw.
+
+Read from ``Change`` itself, so a flag the session adds later ("timeline" when the
+background smoothing trace arrives, "display") is never silently dropped here.
+"""
 
 STREAMED = frozenset({"cursor", "inspect"})
 """Changes that only move the timeline: throttled to :data:`STREAM_HZ`."""
@@ -134,6 +130,7 @@ class ViewerApp:
             self._render(set(CHANGE_FLAGS))
         except BaseException:
             self.server.stop()  # no half-built server left listening
+            self.session.close()
             raise
         self._unsubscribe = self.session.subscribe(self._on_change)
         self.server.on_client_connect(self._on_client_connect)
@@ -309,7 +306,11 @@ class ViewerApp:
     # -- lifecycle --------------------------------------------------------------------------------
 
     def stop(self) -> None:
-        """Stop the render thread and the server (idempotent)."""
+        """Stop the render thread, the session's background worker and the server (idempotent).
+
+        The session stays usable afterwards (it traces smoothing on demand), but
+        no thread of this viewer is left running.
+        """
         with self._lock:
             if self._stopping:
                 return
@@ -318,6 +319,7 @@ class ViewerApp:
         self._unsubscribe()
         if self._thread.is_alive() and self._thread is not threading.current_thread():
             self._thread.join(timeout=5.0)
+        self.session.close()
         self.server.stop()
 
     def wait_forever(self) -> None:

@@ -61,8 +61,17 @@ PARAM_LABELS: dict[str, str] = {
 }
 """Planner option → control label (the option name when not listed)."""
 
-SPEEDS: tuple[float | None, ...] = (1, 2, 5, 10, 25, 50, 100, 250, 500, 1000, 5000, None)
-"""The "Speed" slider's stops in expansions per second; the last is as fast as possible."""
+SPEED_MIN, SPEED_MAX = 1, 2000
+"""The "Speed" slider's range in expansions per second (its number box shows the value).
+
+Linear, so the number shown is the speed itself; faster than a few thousand a
+second nobody follows the cells any more, and "As fast as possible" covers the rest.
+"""
+SPEED_MARKS = (1, 500, 1000, 1500, 2000)
+"""Where the "Speed" slider shows tick labels."""
+
+TIMELINE_RANGE_PARTS = frozenset({"map", "search", "timeline"})
+"""Changes after which the "Timeline" slider's range is brought up to date."""
 
 EXPORT_FORMATS = ("txt", "map", "png")
 """Map formats offered by "Download map" (suffixes ``maps.save`` writes)."""
@@ -148,15 +157,19 @@ class GuiPanel:
             self.compare = gui.add_checkbox("Compare with A*", s.compare)
             self.compare.on_update(lambda e: act(e, lambda: s.set_compare(e.target.value)))
             self.color_mode = gui.add_dropdown(
-                "Colour by", tuple(COLOR_MODE_LABELS.values()), initial_value="open / closed"
+                "Colour by",
+                tuple(COLOR_MODE_LABELS.values()),
+                initial_value=COLOR_MODE_LABELS[s.colour_by],
             )
             self.color_mode.on_update(
-                lambda e: act(e, lambda: app.scene.set_color_mode(_color_mode(e)))
+                lambda e: act(e, lambda: s.set_display(colour_by=_color_mode(e)))
             )
-            self.band = gui.add_checkbox("Safety band", False)
-            self.band.on_update(lambda e: app.scene.set_overlays(band=e.target.value))
-            self.footprint = gui.add_checkbox("Robot footprint", False)
-            self.footprint.on_update(lambda e: app.scene.set_overlays(footprint=e.target.value))
+            self.band = gui.add_checkbox("Safety band", s.safety_band)
+            self.band.on_update(lambda e: act(e, lambda: s.set_display(safety_band=e.target.value)))
+            self.footprint = gui.add_checkbox("Robot footprint", s.footprint)
+            self.footprint.on_update(
+                lambda e: act(e, lambda: s.set_display(footprint=e.target.value))
+            )
 
         with gui.add_folder("Playback", order=10):
             self.step = gui.add_button("Step")
@@ -168,15 +181,23 @@ class GuiPanel:
             self.pause = gui.add_button("Pause")
             self.pause.on_click(lambda e: act(e, s.pause))
             self.speed = gui.add_slider(
-                "Speed",
-                0,
-                len(SPEEDS) - 1,
+                "Speed (exp/s)",
+                SPEED_MIN,
+                SPEED_MAX,
                 1,
-                _speed_index(s.speed),
-                marks=((0, "1/s"), (6, "100/s"), (9, "1k/s"), (len(SPEEDS) - 1, "max")),
-                hint="Expansions per second; the last stop plays as fast as possible",
+                _slider_speed(s.speed),
+                marks=tuple((v, _speed_mark(v)) for v in SPEED_MARKS),
+                hint="Expansions (or smoothing checks) played per second",
             )
-            self.speed.on_update(lambda e: act(e, lambda: s.set_speed(SPEEDS[int(e.target.value)])))
+            self.speed.on_update(lambda e: act(e, lambda: s.set_speed(float(e.target.value))))
+            self.fastest = gui.add_checkbox(
+                "As fast as possible",
+                s.speed is None,
+                hint="Play the whole timeline in 2 s, whatever its length",
+            )
+            self.fastest.on_update(
+                lambda e: act(e, lambda: s.set_speed(self._fastest_speed(e.target.value)))
+            )
             self.run_to_end = gui.add_button("Run to end")
             self.run_to_end.on_click(lambda e: act(e, s.run_to_end))
             self.reset = gui.add_button("Reset")
@@ -315,13 +336,21 @@ class GuiPanel:
             self.mode_text.content = _mode_text(s)
             self._show("brush", self.brush, s.brush)
             self._show("compare", self.compare, s.compare)
-            self._show("speed", self.speed, _speed_index(s.speed))
+            if s.speed is not None:  # at "as fast as possible" the slider keeps the last speed
+                self._show("speed", self.speed, _slider_speed(s.speed))
+            self._show("fastest", self.fastest, s.speed is None)
+            self.speed.disabled = s.speed is None
+            self._show("colour_by", self.color_mode, COLOR_MODE_LABELS[s.colour_by])
+            self._show("band", self.band, s.safety_band)
+            self._show("footprint", self.footprint, s.footprint)
             self.undo.disabled = not s.can_undo
             self.redo.disabled = not s.can_redo
             self.play.disabled = s.playing
             self.pause.disabled = not s.playing
             length = max(1, s.timeline_length)
-            if self.timeline.max != length:
+            # The range changes only with a new plan or when the background smoothing trace
+            # arrives ("timeline"); a cursor move never needs it re-sent.
+            if parts & TIMELINE_RANGE_PARTS and self.timeline.max != length:
                 self.timeline.max = length
             self._show("timeline", self.timeline, min(s.cursor, length))
             self.progress.content = _progress_text(s, frame)
@@ -350,6 +379,10 @@ class GuiPanel:
             return  # a tab's newer value is on its way to the session
         _assign(handle, value)
         self._shown[key] = value
+
+    def _fastest_speed(self, fastest: bool) -> float | None:
+        # Ticked: as fast as possible (None); unticked: the speed the slider shows.
+        return None if fastest else float(self.speed.value)
 
     def _random(self) -> tuple[int, int, float, int]:
         return (
@@ -412,13 +445,16 @@ def _color_mode(event: Any) -> str:
     return by_label[event.target.value]
 
 
-def _speed_index(speed: float | None) -> int:
-    if speed is None:
-        return len(SPEEDS) - 1
-    finite = [
-        (abs(math.log(value) - math.log(speed)), i) for i, value in enumerate(SPEEDS) if value
-    ]
-    return min(finite)[1]
+def _slider_speed(speed: float | None) -> int:
+    """Where the "Speed" slider stands for ``speed`` (None: the default speed)."""
+    from viewer.session import DEFAULT_SPEED
+
+    value = DEFAULT_SPEED if speed is None else speed
+    return int(min(max(round(value), SPEED_MIN), SPEED_MAX))
+
+
+def _speed_mark(value: int) -> str:
+    return f"{value / 1000:g}k" if value >= 1000 else f"{value:g}"
 
 
 def _algorithm_names() -> tuple[str, ...]:

@@ -65,6 +65,11 @@ BATCHED_OBSTACLE_LIMIT = 150_000
 LINE_LIFT = 0.5
 """Paths and segments are drawn this many cells above the layer heights of ``viewer.layers``."""
 
+SEARCH_PARTS = frozenset(
+    {"map", "search", "cursor", "options", "compare", "inspect", "timeline", "display"}
+)
+"""Changes after which the search layer, the paths and the overlays are redrawn."""
+
 MARKER_RADIUS = 0.35
 """Start/goal sphere radius, in cells."""
 
@@ -91,12 +96,6 @@ class SceneView:
         self._shape: tuple[int, int] | None = None
         self._resolution = 1.0
         self._handles: dict[str, Any] = {}
-        self.color_mode = "state"
-        """How the search layer is coloured: ``"state"``, ``"order"``, ``"g"`` or ``"f"``."""
-        self.show_band = False
-        """Whether the safety band of width D is drawn."""
-        self.show_footprint = False
-        """Whether the robot footprint is drawn at S."""
         self._scene.set_up_direction("+z")
         self._light()
         self._bind_pointer()
@@ -114,6 +113,9 @@ class SceneView:
     def render(self, parts: set[str], frame: Frame | None = None) -> None:
         """Redraw ``parts`` (names of ``Change`` flags: "map", "markers", "search", "cursor", ...).
 
+        What to draw (colour mode, safety band, footprint) is read from the
+        session (``Session.set_display``), so the scene holds no settings of its own.
+
         ``frame`` is the session's frame at the cursor (computed here if not given).
         Must run inside ``server.atomic()`` (the app's render thread does that).
         """
@@ -123,33 +125,12 @@ class SceneView:
                 self._draw_map(grid)
             if parts & {"map", "markers"}:
                 self._draw_markers()
-            if parts & {"map", "search", "cursor", "options", "compare", "inspect"}:
+            if parts & SEARCH_PARTS:
                 self._draw_search(self._session.frame() if frame is None else frame)
             if parts & {"map", "search", "compare", "options"}:
                 self._draw_compare()
             if parts & {"map", "search", "cursor", "inspect"}:
                 self._draw_inspect()
-
-    def set_color_mode(self, mode: str) -> None:
-        """Colour the search layer by "state", "order" (expansion index), "g" or "f".
-
-        Raises
-        ------
-        ValueError
-            ``mode`` is none of those.
-        """
-        if mode not in COLOR_MODES:
-            raise ValueError(f"colour mode {mode!r} is not one of {', '.join(COLOR_MODES)}")
-        self.color_mode = mode
-        self._app.request_render({"cursor"})
-
-    def set_overlays(self, *, band: bool | None = None, footprint: bool | None = None) -> None:
-        """Show or hide the safety band and the robot footprint."""
-        if band is not None:
-            self.show_band = band
-        if footprint is not None:
-            self.show_footprint = footprint
-        self._app.request_render({"cursor"})
 
     def handle(self, name: str) -> Any:
         """The handle of scene node ``name`` (``None`` if it is not drawn)."""
@@ -361,8 +342,9 @@ class SceneView:
         session = self._session
         grid = session.grid
         res = float(grid.resolution)
-        record = session.result.record if self.color_mode != "state" else None
-        colors = layers.search_colors(grid, frame, record, self.color_mode)
+        colour_by = session.colour_by
+        record = session.result.record if colour_by != "state" else None
+        colors = layers.search_colors(grid, frame, record, colour_by)
         cells = self._handles.get("/map/cells")
         if cells is not None:
             cells.colors = colors
@@ -387,7 +369,7 @@ class SceneView:
         self._lines("/paths/raw", layers.raw_path_dashes(grid, raw), "raw_path", 3.0)
         final = layers.polyline(frame.path, layers.Z.path * res)
         self._lines("/paths/smoothed", layers.segments(final), "path", 4.0)
-        if self.show_band:
+        if session.safety_band:
             vertices, faces = layers.band_mesh(session, frame)
         else:
             vertices, faces = np.zeros((0, 3), np.float32), np.zeros((0, 3), np.int32)
@@ -407,7 +389,7 @@ class SceneView:
             )
         else:
             self._remove("/paths/band")
-        if self.show_footprint:
+        if session.footprint:
             center = grid.cell_center(session.start)
             outline = layers.segments(layers.robot_footprint(grid, center))
         else:

@@ -82,6 +82,7 @@ from viewer.errors import (
     SessionError,
 )
 from viewer.history import Document, Edit, History
+from viewer.layers import COLOR_MODES
 
 log = logging.getLogger(__name__)
 
@@ -112,6 +113,9 @@ MAX_SPEED = 1_000_000.0
 
 DEFAULT_SPEED = 25.0
 """Playback speed of a new session (expansions per second)."""
+
+COLOUR_BY: tuple[str, ...] = COLOR_MODES
+"""How the search layer can be coloured: open/closed state, expansion order, g or f."""
 
 FASTEST_PLAY_SECONDS = 2.0
 """At speed None ("as fast as possible") playback crosses the whole timeline in this time."""
@@ -163,6 +167,8 @@ class Change:
     """Undo/redo availability changed."""
     timeline: bool = False
     """The timeline grew (the smoothing steps of a long path arrived from the background)."""
+    display: bool = False
+    """A display setting changed (colour by, safety band, robot footprint): redraw the layers."""
 
     def __or__(self, other: Change) -> Change:
         return Change(
@@ -560,6 +566,9 @@ class Session:
         self._edit_mode: str = "inspect"
         self._brush = 1
         self._speed: float | None = DEFAULT_SPEED
+        self._colour_by = "state"
+        self._safety_band = False
+        self._footprint = False
         self._playing = False
         self._play_credit = 0.0
         self._compare_on = False
@@ -739,6 +748,21 @@ class Session:
         (at least one step per tick), so it still animates on any map size.
         """
         return self._speed
+
+    @property
+    def colour_by(self) -> str:
+        """How the search layer is coloured: one of :data:`COLOUR_BY`."""
+        return self._colour_by
+
+    @property
+    def safety_band(self) -> bool:
+        """Whether the safety band of width D around the smoothed path is drawn."""
+        return self._safety_band
+
+    @property
+    def footprint(self) -> bool:
+        """Whether the robot's footprint (radius r) is drawn at S."""
+        return self._footprint
 
     @property
     def inspected(self) -> CellInfo | None:
@@ -1239,6 +1263,58 @@ class Session:
             if speed != self._speed:
                 self._speed = speed
                 self._changed(mode=True)
+
+    def set_display(
+        self,
+        *,
+        colour_by: str | None = None,
+        safety_band: bool | None = None,
+        footprint: bool | None = None,
+    ) -> None:
+        """Change how the plan is drawn; arguments left ``None`` keep their value.
+
+        Display settings are view state, not part of the document: they are not
+        undoable and never replan. All tabs share them, like every other setting.
+
+        Parameters
+        ----------
+        colour_by : str, optional
+            One of :data:`COLOUR_BY`: colour the search layer by open/closed
+            state, expansion order, g or f.
+        safety_band : bool, optional
+            Draw the band of width D around the smoothed path.
+        footprint : bool, optional
+            Draw the robot's footprint at S.
+
+        Raises
+        ------
+        InvalidAction
+            ``colour_by`` is not one of :data:`COLOUR_BY`, or a flag is not a bool.
+
+        Examples
+        --------
+        >>> from planner.grid import GridMap
+        >>> session = Session(grid=GridMap([[0, 0], [0, 0]]), start=(0, 0), goal=(1, 1))
+        >>> session.set_display(colour_by="g", safety_band=True)
+        >>> session.colour_by, session.safety_band, session.footprint
+        ('g', True, False)
+        """
+        with self._acting():
+            if colour_by is not None and colour_by not in COLOUR_BY:
+                raise InvalidAction(
+                    f"Unknown colour mode {colour_by!r}; choose one of {', '.join(COLOUR_BY)}."
+                )
+            for name, flag in (("safety_band", safety_band), ("footprint", footprint)):
+                if flag is not None and not isinstance(flag, (bool, np.bool_)):
+                    raise InvalidAction(f"{name} must be True or False; got {flag!r}.")
+            new = (
+                self._colour_by if colour_by is None else colour_by,
+                self._safety_band if safety_band is None else bool(safety_band),
+                self._footprint if footprint is None else bool(footprint),
+            )
+            if new != (self._colour_by, self._safety_band, self._footprint):
+                self._colour_by, self._safety_band, self._footprint = new
+                self._changed(display=True)
 
     def tick(self, dt: float) -> bool:
         """Advance playback by ``speed · dt`` steps; True if the cursor moved or playback stopped.

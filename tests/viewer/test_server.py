@@ -12,6 +12,7 @@ import itertools
 import math
 import threading
 from collections.abc import Iterator
+from typing import Any
 
 import numpy as np
 import pytest
@@ -443,7 +444,7 @@ def test_playback_streams_at_most_twenty_frames_a_second(
     app: ViewerApp, client: SyntheticClient
 ) -> None:
     client.press(app.gui.reset)
-    client.set_value(app.gui.speed, 6)  # 100 expansions/s
+    client.set_value(app.gui.speed, 100)  # expansions/s
     assert app.session.speed == 100
     renders = app.renders
     started = threading.Event()
@@ -533,6 +534,7 @@ def test_scene_glb_export_loads_back_in_trimesh(app: ViewerApp, client: Syntheti
     (download,) = client.downloads()
     assert download.filename.endswith(".glb")
     scene = trimesh.load(io.BytesIO(download.content), file_type="glb")
+    assert isinstance(scene, trimesh.Scene)
     assert len(scene.geometry) >= 3  # obstacles, paths and markers
 
 
@@ -656,10 +658,11 @@ def test_smoothing_steps_draw_each_candidate_segment_and_its_obstacle(
 def test_band_and_footprint_overlays(app: ViewerApp, client: SyntheticClient) -> None:
     client.set_value(app.gui.band, True)
     client.set_value(app.gui.footprint, True)
+    assert app.session.safety_band and app.session.footprint  # the GUI went through the session
     assert app.wait_rendered()
     band = app.scene.handle("/paths/band")
     d = app.session.safety_distance
-    assert band is not None and d == pytest.approx(0.8)
+    assert band is not None and d is not None and d == pytest.approx(0.8)
     vertices = np.asarray(band.vertices, dtype=np.float64)[:, :2]
     path = app.session.result.path
     # Every band vertex lies within D of the smoothed path (and some at exactly D).
@@ -706,3 +709,110 @@ def test_d_slider_follows_a_fine_resolution() -> None:
         assert app.session.safety_distance == pytest.approx(0.04)
     finally:
         app.stop()
+
+
+# -- speed, display settings, the background trace, stopping ------------------------------------
+
+
+def test_speed_slider_is_in_expansions_per_second_with_an_as_fast_as_possible_box(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    client.set_value(app.gui.speed, 250)
+    assert app.session.speed == 250
+    assert app.wait_rendered()
+    assert "250 expansions/s" in app.gui.progress.content
+    client.set_value(app.gui.fastest, True)
+    assert app.session.speed is None
+    assert app.wait_rendered()
+    assert app.gui.speed.disabled and app.gui.speed.value == 250  # keeps the last speed
+    assert "as fast as possible" in app.gui.progress.content
+    client.set_value(app.gui.fastest, False)
+    assert app.session.speed == 250  # back to what the slider shows
+    assert app.wait_rendered()
+    assert not app.gui.speed.disabled
+    # A speed set on the session (another tab, a script) moves both controls.
+    app.session.set_speed(40)
+    assert app.wait_rendered()
+    assert app.gui.speed.value == 40 and app.gui.fastest.value is False
+    app.session.set_speed(None)
+    assert app.wait_rendered()
+    assert app.gui.fastest.value is True
+
+
+def test_display_controls_set_the_session_and_the_scene_reads_it(
+    app: ViewerApp, client: SyntheticClient
+) -> None:
+    session = app.session
+    client.set_value(app.gui.color_mode, "g (cost from S)")
+    assert session.colour_by == "g"
+    assert app.wait_rendered()
+    expected = layers.search_colors(session.grid, session.frame(), session.result.record, "g")
+    np.testing.assert_array_equal(app.scene.cell_colors(), expected)
+    state = layers.search_colors(session.grid, session.frame(), None, "state")
+    assert not np.array_equal(expected, state)  # the mode shows: g is not the flat colouring
+    # Driving the session directly redraws the scene and moves the controls for every tab.
+    session.set_display(colour_by="state", safety_band=True, footprint=True)
+    assert app.wait_rendered()
+    np.testing.assert_array_equal(app.scene.cell_colors(), state)
+    assert app.gui.color_mode.value == "open / closed"
+    assert app.gui.band.value is True and app.gui.footprint.value is True
+    assert app.scene.handle("/paths/band") is not None
+    assert app.scene.handle("/paths/footprint") is not None
+    session.set_display(safety_band=False, footprint=False)
+    assert app.wait_rendered()
+    assert app.scene.handle("/paths/band") is None and app.scene.handle("/paths/footprint") is None
+
+
+def _zigzag_grid(width: int = 130) -> GridMap:
+    occupancy = np.zeros((7, width), dtype=bool)
+    for x in range(10, width - 5, 20):
+        occupancy[0:5, x] = True  # walls from below ...
+        occupancy[2:7, x + 10] = True  # ... and from above: a long weaving path
+    return GridMap(occupancy)
+
+
+def test_timeline_range_grows_when_the_background_smoothing_trace_arrives() -> None:
+    from viewer.session import EAGER_SMOOTHING_CELLS
+
+    session = Session(grid=_zigzag_grid(), start=(0, 3), goal=(129, 3))
+    assert session.wait_idle()
+    app = ViewerApp(port=0, session=session)
+    try:
+        # Hold the worker's delivery, so the new plan is drawn first and the trace after it.
+        gate = threading.Event()
+        worker = session._worker
+        deliver = worker._deliver
+
+        def held(timeline: Any, events: Any) -> None:
+            gate.wait(10)
+            deliver(timeline, events)
+
+        worker._deliver = held
+        session.seek(3)  # away from the end: the cursor stays where it is when the trace lands
+        session.paint([(60, 0)], True)  # replan: a new long path, traced in the background
+        assert len(session.result.raw_path) > EAGER_SMOOTHING_CELLS
+        assert app.wait_rendered()
+        T = session.search_steps
+        assert session.timeline_length == T  # no trace yet
+        assert app.gui.timeline.max == T
+        gate.set()
+        assert session.wait_idle()
+        assert app.wait_rendered()
+        assert session.timeline_length > T + 1
+        assert app.gui.timeline.max == session.timeline_length
+        assert app.gui.timeline.value == session.cursor == 3
+    finally:
+        app.stop()
+
+
+def test_stop_stops_the_sessions_background_worker() -> None:
+    session = Session(grid=_zigzag_grid(), start=(0, 3), goal=(129, 3))
+    app = ViewerApp(port=0, session=session)
+    thread = session._worker._thread
+    assert thread is not None  # the long path started the worker
+    app.stop()
+    assert not thread.is_alive()
+    # The session stays usable: stepping past T traces the smoothing on demand.
+    session.seek(session.search_steps)
+    session.step(1)
+    assert session.timeline_length > session.search_steps + 1

@@ -767,3 +767,42 @@ def test_actions_wait_for_the_session_lock(session: Session, name: str, call: An
         assert not done.wait(0.05), f"{name} ran while another thread held the lock"
     worker.join(timeout=10)
     assert done.is_set()
+
+
+# -- display settings ------------------------------------------------------------------------
+
+
+def test_display_settings_live_in_the_session_and_notify_display(session: Session) -> None:
+    assert (session.colour_by, session.safety_band, session.footprint) == ("state", False, False)
+    seen: list[Change] = []
+    session.subscribe(seen.append)
+    revision, result, undoable = session.revision, session.result, session.can_undo
+    session.set_display(colour_by="f", footprint=True)
+    assert (session.colour_by, session.safety_band, session.footprint) == ("f", False, True)
+    assert [change.names() for change in seen] == [("display",)]
+    assert session.revision > revision
+    # View state only: no replan, nothing to undo.
+    assert session.result is result and session.can_undo == undoable
+    session.set_display(safety_band=True)
+    assert (session.colour_by, session.safety_band, session.footprint) == ("f", True, True)
+    before = len(seen)
+    session.set_display(colour_by="f", safety_band=True)  # the same values: no change
+    assert len(seen) == before
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "named"),
+    [
+        ({"colour_by": "rainbow"}, "'rainbow'"),
+        ({"safety_band": "yes"}, "safety_band"),
+        ({"footprint": 1}, "footprint"),
+    ],
+)
+def test_bad_display_settings_are_refused_and_change_nothing(
+    session: Session, kwargs: dict[str, Any], named: str
+) -> None:
+    session.set_display(colour_by="g")
+    before = (session.colour_by, session.safety_band, session.footprint, session.revision)
+    with pytest.raises(InvalidAction, match=named):
+        session.set_display(**kwargs)
+    assert (session.colour_by, session.safety_band, session.footprint, session.revision) == before
