@@ -205,6 +205,7 @@ class GuiPanel:
             self.timeline = gui.add_slider("Timeline", 0, max(1, s.timeline_length), 1, s.cursor)
             self.timeline.on_update(lambda e: act(e, lambda: s.seek(int(e.target.value))))
             self.progress = gui.add_markdown(_progress_text(s))
+            self.legend = gui.add_html(legend_html())
 
         with gui.add_folder("Inspect", order=30):
             self.inspect_text = gui.add_markdown(_inspect_text(s))
@@ -394,6 +395,54 @@ class GuiPanel:
 
 
 # -- text and value helpers ---------------------------------------------------------------------
+
+LEGEND: tuple[tuple[str, str, str], ...] = (
+    ("open", "cell", "in OPEN"),
+    ("closed", "cell", "expanded (CLOSED)"),
+    ("current", "box", "being expanded"),
+    ("raw_path", "dashed", "raw grid path"),
+    ("path", "line", "smoothed path"),
+    ("compare_closed", "dot", "A*: expanded"),
+    ("compare_raw_path", "dashed", "A*: path"),
+    ("obstacle", "cell", "obstacle"),
+    ("inflated", "cell", "inflated"),
+)
+"""The legend under the progress line: (``layers.COLORS`` key, swatch shape, label)."""
+
+
+def legend_html() -> str:
+    """A compact two-column legend of the scene's colours (what each swatch means).
+
+    Examples
+    --------
+    >>> "smoothed path" in legend_html()
+    True
+    """
+    from viewer.layers import COLORS
+
+    def swatch(rgb: tuple[int, int, int], shape: str) -> str:
+        color = f"rgb{rgb}"
+        base = "display:inline-block;width:16px;margin-right:5px;vertical-align:middle;"
+        if shape == "cell":
+            return f'<span style="{base}height:10px;background:{color}"></span>'
+        if shape == "box":
+            return f'<span style="{base}height:8px;border:2px solid {color}"></span>'
+        if shape == "dot":
+            return (
+                f'<span style="{base}width:9px;margin:0 12px 0 4px;height:9px;'
+                f'border-radius:50%;background:{color}"></span>'
+            )
+        style = "dashed" if shape == "dashed" else "solid"
+        return f'<span style="{base}height:0;border-top:3px {style} {color}"></span>'
+
+    items = "".join(
+        f'<div style="white-space:nowrap">{swatch(COLORS[key], shape)}{label}</div>'
+        for key, shape, label in LEGEND
+    )
+    return (
+        '<div style="display:grid;grid-template-columns:1fr 1fr;gap:2px 8px;'
+        f'font-size:0.8em;padding:0 0.75em">{items}</div>'
+    )
 
 
 def _assign(handle: Any, value: Any) -> None:

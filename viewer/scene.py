@@ -70,8 +70,12 @@ SEARCH_PARTS = frozenset(
 )
 """Changes after which the search layer, the paths and the overlays are redrawn."""
 
-MARKER_RADIUS = 0.35
-"""Start/goal sphere radius, in cells."""
+MARKER_RADIUS = 0.5
+"""Start/goal sphere radius, in cells (a sphere one cell across, so S and G read at a glance)."""
+
+COMPARE_LIFT = 0.4
+"""A*'s closed-cell dots float this many cells up (the search layer's camera-facing squares
+stand up to half a cell in an oblique view and would otherwise cut the dots in half)."""
 
 
 class SceneView:
@@ -318,7 +322,10 @@ class SceneView:
                 name,
                 radius=MARKER_RADIUS * res,
                 color=layers.COLORS[which],
-                subdivisions=2,
+                subdivisions=3,
+                # Toon shading: two bright bands and one shade instead of a gradient that
+                # the ambient light darkened to near black on so small a sphere.
+                material="toon3",
                 cast_shadow=False,
                 receive_shadow=False,
                 position=positions[which],
@@ -366,9 +373,9 @@ class SceneView:
             self._remove("/search/current")
         self._draw_smoothing(grid, frame)
         raw = frame.raw_path or frame.ant_best_path
-        self._lines("/paths/raw", layers.raw_path_dashes(grid, raw), "raw_path", 3.0)
+        self._lines("/paths/raw", layers.raw_path_dashes(grid, raw), "raw_path", 4.0)
         final = layers.polyline(frame.path, layers.Z.path * res)
-        self._lines("/paths/smoothed", layers.segments(final), "path", 4.0)
+        self._lines("/paths/smoothed", layers.segments(final), "path", 5.0)
         if session.safety_band:
             vertices, faces = layers.band_mesh(session, frame)
         else:
@@ -433,7 +440,7 @@ class SceneView:
             self._remove("/paths/compare")
             return
         # Just above the search layer's sprites, smaller, so both runs' search spaces show.
-        points = layers.compare_closed_centers(grid, result.record, 3 * layers.Z.search * res)
+        points = layers.compare_closed_centers(grid, result.record, COMPARE_LIFT * res)
         if len(points):
             self._put(
                 "/search/compare",
@@ -441,7 +448,7 @@ class SceneView:
                     "/search/compare",
                     points=points,
                     colors=np.array(layers.COLORS["compare_closed"], dtype=np.uint8),
-                    point_size=0.4 * res,
+                    point_size=0.3 * res,
                     point_shape="circle",
                     point_shading="flat",
                     precision=point_precision(points, res),
@@ -584,7 +591,7 @@ class SceneView:
             self._remove(name)
             return
         points = np.asarray(segments, dtype=np.float32)
-        colors = np.broadcast_to(np.array(rgb, dtype=np.uint8), points.shape).copy()
+        colors = np.broadcast_to(np.array(line_color(rgb), dtype=np.uint8), points.shape).copy()
         existing = self._handles.get(name)
         if existing is not None:
             existing.points = points
@@ -622,6 +629,30 @@ def point_precision(points: npt.NDArray[Any], res: float) -> Any:
         return "float16"
     error = np.abs(points.astype(np.float16).astype(np.float64) - points).max()
     return "float16" if error <= 0.01 * res else "float32"
+
+
+def line_color(rgb: Sequence[int]) -> tuple[int, int, int]:
+    """The colour to send for a line so that the browser shows ``rgb`` (sRGB).
+
+    viser's line segments hand their vertex colours to three.js as if they were
+    linear, and three.js then encodes them to sRGB for the screen, which washes
+    them out: the blue (30, 80, 220) showed as (95, 152, 239) and the raw path's
+    red as salmon (seen in headless chromium). Sending the sRGB → linear
+    conversion cancels that encoding.
+
+    Examples
+    --------
+    >>> line_color((255, 0, 0))
+    (255, 0, 0)
+    >>> line_color((30, 80, 220))
+    (3, 20, 183)
+    """
+    out = []
+    for channel in rgb:
+        c = int(channel) / 255.0
+        linear = c / 12.92 if c <= 0.04045 else ((c + 0.055) / 1.055) ** 2.4
+        out.append(round(255.0 * linear))
+    return (out[0], out[1], out[2])
 
 
 def unit_box(

@@ -21,6 +21,7 @@ import planner
 from planner.grid import GridMap
 from viewer import layers
 from viewer.app import ViewerApp
+from viewer.scene import line_color
 from viewer.session import Session
 from viewer.testing import SyntheticClient, scene_node_names, wait_until
 
@@ -641,7 +642,8 @@ def test_smoothing_steps_draw_each_candidate_segment_and_its_obstacle(
         ends = np.asarray(drawn.points, dtype=np.float64)[0, :, :2]
         np.testing.assert_allclose(ends, [segment.a, segment.b], atol=1e-5)
         rgb = tuple(int(c) for c in np.asarray(drawn.colors)[0, 0])
-        assert rgb == layers.COLORS["segment_safe" if segment.safe else "segment_unsafe"]
+        expected_rgb = layers.COLORS["segment_safe" if segment.safe else "segment_unsafe"]
+        assert rgb == line_color(expected_rgb)  # sent linear, shown as the legend's sRGB
         box = app.scene.handle("/search/obstacle")
         if segment.obstacle is None:
             assert box is None
