@@ -11,7 +11,8 @@ The labels are the ones the issue names, so that docs and tests can name them:
 the "Edit mode" buttons "Inspect", "Add obstacles", "Erase obstacles",
 "Set start", "Set goal", "Brush size", "Algorithm", "Heuristic",
 "Corner cutting", "k", "D", "Compare with A*", "Step", "Step ×10", "Play",
-"Pause", "Speed", "Run to end", "Reset", "Timeline".
+"Pause", "Speed (exp/s)", "As fast as possible", "Run to end", "Reset", "Timeline",
+"Colour by", "Safety band", "Robot footprint".
 """
 
 from __future__ import annotations
