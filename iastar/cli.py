@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 from collections.abc import Sequence
 
@@ -56,6 +57,10 @@ def main(argv: Sequence[str] | None = None) -> int:
     except KeyboardInterrupt:
         print("iastar: interrupted", file=sys.stderr)
         return 130
+    except BrokenPipeError:
+        # The reader went away (`iastar plan ... | head`): not an error of ours, stay quiet.
+        sys.stdout = open(os.devnull, "w")  # noqa: SIM115 - suppress the flush at exit
+        return 0
     except (ValueError, OSError, LookupError) as error:
         # PlannerError and MapFormatError are ValueErrors: one line, never a traceback.
         print(f"iastar {args.command}: error: {_one_line(error)}", file=sys.stderr)
