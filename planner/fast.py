@@ -20,7 +20,9 @@ Processes 2024, 12(5), 855, §2.2, §3.2–3.5. DOI: 10.3390/pr12050855
 from __future__ import annotations
 
 import math
+import threading
 import time
+import weakref
 from dataclasses import dataclass
 
 import numpy as np
@@ -109,6 +111,78 @@ def _blocked(grid: GridMap) -> npt.NDArray[np.bool_]:
     view = np.ascontiguousarray(grid.blocked).view()
     view.setflags(write=False)
     return view
+
+
+_NO_SAT = np.zeros(0, dtype=np.int32)
+_NO_SAT.setflags(write=False)
+
+_PREPARED_MAX = 16
+"""How many maps keep their padded mask (and summed-area table) between calls."""
+
+_PREPARED: dict[
+    int, tuple[weakref.ref[GridMap], npt.NDArray[np.uint8], list[npt.NDArray[np.int32]]]
+] = {}
+"""Per live map (by ``id``): the kernel's padded free mask and, once Theta* asked, its
+summed-area table. A GridMap is immutable, so both stay valid for its lifetime; the weak
+reference drops the entry when the map dies (and proves a reused ``id`` is the same map)."""
+
+_PREPARED_LOCK = threading.Lock()
+
+
+def _prepared(grid: GridMap, want_sat: bool) -> tuple[npt.NDArray[np.uint8], npt.NDArray[np.int32]]:
+    """The padded free mask and (if ``want_sat``) summed-area table of ``grid``, cached.
+
+    Building them is an O(H·W) pass per query otherwise, which on a 512×512
+    map costs as much as a short search.
+    """
+    key = id(grid)
+    with _PREPARED_LOCK:
+        entry = _PREPARED.get(key)
+        if entry is not None and entry[0]() is not grid:
+            entry = None
+    if entry is None:
+        free = _k.padded_free(_blocked(grid))
+        free.setflags(write=False)
+
+        def forget(ref: weakref.ref[GridMap], key: int = key) -> None:
+            with _PREPARED_LOCK:
+                held = _PREPARED.get(key)
+                if held is not None and held[0] is ref:
+                    del _PREPARED[key]
+
+        entry = (weakref.ref(grid, forget), free, [])
+        with _PREPARED_LOCK:
+            while len(_PREPARED) >= _PREPARED_MAX:
+                del _PREPARED[next(iter(_PREPARED))]  # the oldest entry
+            _PREPARED[key] = entry
+    sats = entry[2]
+    if not want_sat:
+        return entry[1], _NO_SAT
+    if not sats:
+        sat = _k.blocked_sat(_blocked(grid))
+        sat.setflags(write=False)
+        sats.append(sat)
+    return entry[1], sats[0]
+
+
+class _Work(threading.local):
+    """One clean set of search arrays per thread, reused by batch (``want_record=False``) calls."""
+
+    def __init__(self) -> None:
+        self.arrays: tuple[npt.NDArray[np.generic], ...] | None = None
+
+
+_WORK = _Work()
+
+
+def _take_work(cells: int) -> tuple[npt.NDArray[np.generic], ...]:
+    # Taken out while in use: should a call fail half-way, its arrays (maybe dirty)
+    # are dropped and the next call allocates clean ones.
+    arrays = _WORK.arrays
+    _WORK.arrays = None
+    if arrays is None or arrays[0].shape[0] != cells:
+        arrays = _k.new_work(cells)
+    return arrays
 
 
 def _check_query(grid: GridMap, start: Cell, goal: Cell) -> None:
@@ -217,8 +291,19 @@ def _run_best_first(
     _check_query(grid, start, goal)
     code = _heuristic_code(heuristic)
     w, w_grid, use_grid = _weight_args(grid, weight)
-    return _k.best_first(
+    limit = _max_expansions(max_expansions)
+    free, sat = _prepared(grid, theta)
+    cells = grid.width * grid.height
+    # The arrays a caller keeps (record, trace) are fresh; a batch query borrows the
+    # thread's clean set, and the kernel cleans the cells it touched before returning.
+    reuse = not want_record and not want_trace
+    work = _take_work(cells) if reuse else _k.new_work(cells)
+    out = _k.best_first(
         _blocked(grid),
+        free,
+        sat,
+        work,
+        reuse,
         start[0],
         start[1],
         goal[0],
@@ -229,11 +314,14 @@ def _run_best_first(
         w_grid,
         use_grid,
         bool(corner_cutting),
-        _max_expansions(max_expansions),
+        limit,
         bool(want_record),
         bool(want_trace),
         theta,
     )
+    if reuse:
+        _WORK.arrays = work
+    return out
 
 
 def kernel_best_first(
@@ -516,21 +604,37 @@ def kernel_smooth(
 
 
 def warm_up() -> float:
-    """Compile (or load from the cache) every kernel on a tiny grid; returns the seconds taken."""
+    """Compile (or load from numba's cache) every kernel ``planner.plan`` can reach.
+
+    Runs, on a tiny map, each path ``plan(..., engine="kernel")`` takes: the
+    best-first kernel with a scalar and with a per-node weight array, with and
+    without the record, Theta*, smoothing, and the test-only traces; so the
+    first real query of a process pays no compilation. Every argument has the
+    types real calls use (read-only C-order arrays, int64 and float64
+    scalars), so numba compiles one specialisation per kernel and later calls
+    reuse it (``tests/planner/test_kernel_warm_up.py`` checks that no plan
+    adds a signature afterwards).
+
+    Returns
+    -------
+    float
+        The seconds it took (compilation, or loading it from the disk cache).
+    """
     began = time.perf_counter()
     grid = GridMap(np.array([[False, False, False], [False, True, False], [False, False, False]]))
     weights = np.ones(grid.shape)
     for w in (1.0, weights):
-        kernel_best_first(
-            grid,
-            (0, 0),
-            (2, 2),
-            heuristic="euclidean",
-            weight=w,
-            corner_cutting=False,
-            max_expansions=None,
-            want_record=True,
-        )
+        for want_record in (True, False):
+            kernel_best_first(
+                grid,
+                (0, 0),
+                (2, 2),
+                heuristic="euclidean",
+                weight=w,
+                corner_cutting=False,
+                max_expansions=None,
+                want_record=want_record,
+            )
         kernel_trace_best_first(
             grid,
             (0, 0),
@@ -540,6 +644,18 @@ def warm_up() -> float:
             corner_cutting=True,
             max_expansions=3,
         )
+    for want_record in (True, False):
+        kernel_theta_star(
+            grid,
+            (0, 0),
+            (2, 2),
+            heuristic="euclidean",
+            max_expansions=None,
+            want_record=want_record,
+        )
+    kernel_trace_theta_star(grid, (0, 0), (2, 2), heuristic="euclidean", max_expansions=None)
+    kernel_smooth(grid, ((0, 0), (0, 1), (0, 2), (1, 2), (2, 2)), 1.0, None)
+    _k.line_of_sight(_blocked(grid), 0, 0, 2, 2)
     return time.perf_counter() - began
 
 

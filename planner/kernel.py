@@ -27,6 +27,16 @@ order, the popped ``f`` and every event are the same (``best_first`` says
 why in detail; ``tests/planner/test_kernel_agreement.py`` checks it event for
 event). It keeps OPEN at most N entries, so nothing grows during a search.
 
+Three more choices only save time (batch runs of many queries on one map):
+the caller caches per map the padded free mask and, for Theta*, a
+summed-area table of blocked cells (:func:`padded_free`, :func:`blocked_sat`);
+a line of sight whose bounding box holds no blocked cell is visible without
+walking it (every cell the walk tests lies in that box), and the walk itself
+keeps its integer crossing products incrementally on the flat mask
+(:func:`_los_padded`); and a batch query (no record, no trace) reuses clean
+``g``/``parent``/``state`` arrays and cleans what it touched before returning
+(``reset``), instead of allocating and filling ``H*W`` arrays every time.
+
 Where the written spec and the reference code differ, the kernel follows the
 code (the code is what both engines are tested against):
 
@@ -187,36 +197,128 @@ def _sift_down(
 def line_of_sight(blocked: np.ndarray, ax: int, ay: int, bx: int, by: int) -> bool:
     """Theta*'s visibility test, :func:`planner.line_of_sight.line_of_sight` compiled.
 
-    The same integer supercover walk, loop for loop (the corner case tests
-    both side cells): exact, so the two can never disagree by rounding.
+    A convenience entry point on the ``[y, x]`` boolean grid (tests call it):
+    it pads the grid and runs :func:`_los_padded`, the walk the search uses.
     """
-    x = ax
-    y = ay
-    dx = abs(bx - x)
-    dy = abs(by - y)
-    sx = 1 if bx > x else -1
-    sy = 1 if by > y else -1
-    if blocked[y, x]:
+    width = blocked.shape[1]
+    free = padded_free(blocked)
+    wp = width + 2
+    return _los_padded(free, wp, (ay + 1) * wp + ax + 1, bx - ax, by - ay)
+
+
+@njit(cache=True)
+def padded_free(blocked: np.ndarray) -> np.ndarray:
+    """The free mask with a one-cell blocked border, flat: cell ``(x, y)`` is ``(y+1)·(W+2)+x+1``.
+
+    The border makes every bounds test unnecessary: a neighbour off the map
+    reads 0 (blocked), exactly what the search must see there.
+    """
+    height, width = blocked.shape
+    wp = width + 2
+    free = np.zeros((height + 2) * wp, dtype=np.uint8)
+    for yy in range(height):
+        row = (yy + 1) * wp + 1
+        for xx in range(width):
+            if not blocked[yy, xx]:
+                free[row + xx] = 1
+    return free
+
+
+@njit(cache=True)
+def blocked_sat(blocked: np.ndarray) -> np.ndarray:
+    """Summed-area table of ``blocked``, flat with stride ``W + 1``.
+
+    Entry ``y·(W+1) + x`` counts the blocked cells in rows ``< y`` and columns
+    ``< x``, so any rectangle's count is four reads (:func:`_box_free`).
+    """
+    height, width = blocked.shape
+    w1 = width + 1
+    sat = np.zeros((height + 1) * w1, dtype=np.int32)
+    for y in range(height):
+        run = 0
+        row = (y + 1) * w1
+        above = y * w1
+        for x in range(width):
+            if blocked[y, x]:
+                run += 1
+            sat[row + x + 1] = sat[above + x + 1] + run
+    return sat
+
+
+@njit(cache=True, inline="always")
+def _box_free(sat: np.ndarray, w1: int, ax: int, ay: int, bx: int, by: int) -> bool:
+    """Whether the inclusive rectangle with corners A and B holds no blocked cell.
+
+    Every cell the line-of-sight walk from A to B tests (the side cells of a
+    corner step too) lies in that rectangle, so an empty one means visible:
+    the walk would return True. Exact integer counts.
+    """
+    x0 = min(ax, bx)
+    x1 = max(ax, bx) + 1
+    y0 = min(ay, by) * w1
+    y1 = (max(ay, by) + 1) * w1
+    return sat[y1 + x1] - sat[y0 + x1] - sat[y1 + x0] + sat[y0 + x0] == 0
+
+
+@njit(cache=True)
+def new_work(n: int) -> tuple:
+    """Clean search arrays for :func:`best_first` on a map of ``n`` cells.
+
+    ``(g, parent, state, order)``: ``g`` inf, ``parent`` -1, ``state`` 0 and
+    ``order`` uninitialised scratch.
+    """
+    return (
+        np.full(n, np.inf),
+        np.full(n, -1, dtype=np.int32),
+        np.zeros(n, dtype=np.uint8),
+        np.empty(n, dtype=np.int32),
+    )
+
+
+@njit(cache=True, inline="always")
+def _los_padded(free: np.ndarray, wp: int, a_p: int, dx: int, dy: int) -> bool:
+    """The supercover walk of :func:`planner.line_of_sight.line_of_sight` on the padded mask.
+
+    ``a_p`` is the padded flat index of A and ``(dx, dy)`` the signed offset
+    from A to B. The reference compares ``(2i − 1)·|dy|`` with ``(2j − 1)·|dx|``
+    (``i``, ``j`` the next vertical and horizontal grid lines to cross) and
+    stops when both ``i > |dx|`` and ``j > |dy|``. Here the two products are
+    kept incrementally (``+2|dy|`` per x-step, ``+2|dx|`` per y-step), so each
+    step is one comparison and one load, and the loop ends when the index
+    reaches B. No ``i ≤ |dx|`` / ``j ≤ |dy|`` tests are needed: once
+    ``i = |dx| + 1`` the x-product ``(2|dx| + 1)|dy|`` exceeds every y-product
+    ``(2j − 1)|dx|`` with ``j ≤ |dy|`` (their difference is ``|dx| + |dy|``
+    at least), and symmetrically, so the plain comparison takes exactly the
+    reference's branch at every step. Exact integers throughout: the answer
+    is the reference's, step for step (the corner case tests both side cells).
+    """
+    adx = abs(dx)
+    ady = abs(dy)
+    step_x = 1 if dx > 0 else -1
+    step_y = wp if dy > 0 else -wp
+    idx = a_p
+    end = a_p + dx + dy * wp
+    if free[idx] == 0:
         return False
-    i = 1
-    j = 1
-    while i <= dx or j <= dy:
-        ex = (2 * i - 1) * dy
-        ey = (2 * j - 1) * dx
-        if j > dy or (i <= dx and ex < ey):
-            x += sx
-            i += 1
-        elif i > dx or ey < ex:
-            y += sy
-            j += 1
+    ex = ady  # (2i - 1)·|dy| for i = 1
+    ey = adx  # (2j - 1)·|dx| for j = 1
+    inc_x = 2 * ady
+    inc_y = 2 * adx
+    while idx != end:
+        if ex < ey:
+            idx += step_x
+            ex += inc_x
+        elif ey < ex:
+            idx += step_y
+            ey += inc_y
         else:
-            if blocked[y, x + sx] or blocked[y + sy, x]:
+            # Exactly through a grid corner: both side cells' closed squares touch it.
+            if free[idx + step_x] == 0 or free[idx + step_y] == 0:
                 return False
-            x += sx
-            y += sy
-            i += 1
-            j += 1
-        if blocked[y, x]:
+            idx += step_x + step_y
+            ex += inc_x
+            ey += inc_y
+        if free[idx] == 0:
             return False
     return True
 
@@ -224,6 +326,10 @@ def line_of_sight(blocked: np.ndarray, ax: int, ay: int, bx: int, by: int) -> bo
 @njit(cache=True)
 def best_first(
     blocked: np.ndarray,
+    free: np.ndarray,
+    sat: np.ndarray,
+    work: tuple,
+    reset: bool,
     sx: int,
     sy: int,
     gx: int,
@@ -245,6 +351,22 @@ def best_first(
     ----------
     blocked : ndarray of bool, shape (H, W)
         What the search cannot enter, indexed ``[y, x]``.
+    free : ndarray of uint8, shape ((H + 2) * (W + 2),)
+        :func:`padded_free` of ``blocked`` (the caller caches it per map).
+    sat : ndarray of int32, shape ((H + 1) * (W + 1),), or empty
+        :func:`blocked_sat` of ``blocked``: lets Theta* answer a line of sight
+        whose bounding box holds no blocked cell without walking it. Empty:
+        always walk (the answer is the same either way).
+    work : tuple of arrays
+        ``(g, parent, state, order)``, each of length ``H*W``: :func:`new_work`
+        arrays, or arrays left clean by an earlier call with ``reset=True``
+        (``g`` inf, ``parent`` -1, ``state`` 0; ``order`` is scratch).
+    reset : bool
+        Put every cell this search touched back to the clean values before
+        returning, so the caller can pass the same ``work`` again (batch runs
+        then neither allocate nor fill ``H*W`` arrays per query). The returned
+        ``g``, ``parent``, ``state`` are then the clean arrays, not this
+        search's: only ask for it when they are not needed.
     sx, sy, gx, gy : int
         Start and goal cells (validated by the caller: on the map and free).
     res : float
@@ -282,15 +404,23 @@ def best_first(
     """
     height, width = blocked.shape
     n = height * width
-    g = np.full(n, np.inf)
-    parent = np.full(n, -1, dtype=np.int32)
-    state = np.zeros(n, dtype=np.uint8)
+    g, parent, state, order = work
+    # Local copies of the heap and the mask: arrays allocated here are known to
+    # the compiler not to alias the argument arrays it writes (g, parent,
+    # state), so it keeps them in registers; reading them as arguments made
+    # the large searches ~8 % slower. np.empty leaves untouched pages free;
+    # the 1-byte-per-cell copy is a memcpy.
+    hf = np.empty(n)
+    hg = np.empty(n)
+    hs = np.empty(n, dtype=np.int64)
+    hn = np.empty(n, dtype=np.int64)
+    hpos = np.empty(n, dtype=np.int64)
+    free = free.copy()
     nr = n if want_record else 0
     rec_h = np.full(nr, np.nan)
     rec_f = np.full(nr, np.nan)
     rec_index = np.full(nr, -1, dtype=np.int32)
     rec_opened = np.full(nr, -1, dtype=np.int32)
-    order = np.empty(nr, dtype=np.int32)
     # Every event is one push (opened, improved), one pop (expanded) or one
     # line-of-sight test: at most 1 + 8 E pushes, E pops and 8 E tests with
     # E <= N, so 17 N + 1 always suffices.
@@ -309,12 +439,8 @@ def best_first(
     # The free mask with a one-cell blocked border, flat: a child's cell is
     # node_p + offset, and the border makes every bounds test unnecessary.
     wp = width + 2
-    free = np.zeros((height + 2) * wp, dtype=np.uint8)
-    for yy in range(height):
-        row = (yy + 1) * wp + 1
-        for xx in range(width):
-            if not blocked[yy, xx]:
-                free[row + xx] = 1
+    use_sat = sat.shape[0] > 0
+    w1 = width + 1
     off_p = MOVE_DY * wp + MOVE_DX
     off_u = MOVE_DY * width + MOVE_DX
 
@@ -323,11 +449,6 @@ def best_first(
     # adding a second one; see the improvement branch for why the pop order
     # is exactly that of the generator's heapq with stale entries. At most N
     # entries, so nothing grows; np.empty leaves untouched pages unallocated.
-    hf = np.empty(n)
-    hg = np.empty(n)
-    hs = np.empty(n, dtype=np.int64)
-    hn = np.empty(n, dtype=np.int64)
-    hpos = np.empty(n, dtype=np.int64)
     size = 0
     seq = 0
     diagonal = res * SQRT2
@@ -386,15 +507,17 @@ def best_first(
         if theta and p >= 0:
             px = p % width
             py = p // width
+            p_p = (py + 1) * wp + px + 1
         else:
             px = -1
             py = -1
+            p_p = -1
         index = expanded
         expanded += 1
+        order[index] = node  # always: reset finds the closed cells here
         if want_record:
             rec_index[node] = index
             rec_f[node] = f_pop
-            order[index] = node
         if want_trace:
             ev_kind[ne] = EV_EXPANDED
             ev_node[ne] = node
@@ -438,7 +561,10 @@ def best_first(
                 path1_g = g_node + (diagonal if diagonal_move else res)
                 if state[child] == S_OPEN and not path2_g < g[child] and not path1_g < g[child]:
                     continue
-                visible = line_of_sight(blocked, px, py, nx, ny)
+                if use_sat and _box_free(sat, w1, px, py, nx, ny):
+                    visible = True  # every cell the walk could touch is free
+                else:
+                    visible = _los_padded(free, wp, p_p, nx - px, ny - py)
                 if want_trace:
                     ev_kind[ne] = EV_LOS
                     ev_node[ne] = child
@@ -514,6 +640,23 @@ def best_first(
                 yi = i // width
                 rec_h[i] = heuristic_m(hcode, i - yi * width, yi, gx, gy, res)
     path = _trace_path(parent, start, goal) if status == ST_FOUND else np.empty(0, np.int64)
+    if reset and 4 * (expanded + size) > n:
+        # Most cells touched: one sequential fill beats scattered writes.
+        g[:] = np.inf
+        parent[:] = -1
+        state[:] = S_UNREACHED
+    elif reset:
+        # Every touched cell is closed (order[:expanded]) or still open (hn[:size]).
+        for i in range(expanded):
+            c = order[i]
+            g[c] = np.inf
+            parent[c] = -1
+            state[c] = S_UNREACHED
+        for i in range(size):
+            c = hn[i]
+            g[c] = np.inf
+            parent[c] = -1
+            state[c] = S_UNREACHED
     return (
         status,
         expanded,

@@ -1,0 +1,89 @@
+"""The kernel's line of sight and batch-array reuse against independent checks.
+
+- ``kernel.line_of_sight`` (the incremental walk on the padded mask) against the
+  reference :func:`planner.line_of_sight.line_of_sight`, on random grids and segments;
+- ``kernel._box_free`` (the summed-area early exit) against a direct count;
+- batch queries that reuse the cleaned arrays against fresh-array queries, query after
+  query on one map (a cell left dirty by a search would change a later result).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from planner import fast
+from planner import kernel as _k
+from planner.grid import GridMap
+from planner.line_of_sight import line_of_sight as reference_los
+
+
+@st.composite
+def grid_and_segment(draw: st.DrawFn) -> tuple[np.ndarray, tuple[int, int], tuple[int, int]]:
+    width = draw(st.integers(1, 14))
+    height = draw(st.integers(1, 14))
+    density = draw(st.sampled_from([0.0, 0.1, 0.3, 0.6]))
+    seed = draw(st.integers(0, 2**31 - 1))
+    blocked = np.random.default_rng(seed).random((height, width)) < density
+    a = (draw(st.integers(0, width - 1)), draw(st.integers(0, height - 1)))
+    b = (draw(st.integers(0, width - 1)), draw(st.integers(0, height - 1)))
+    return blocked, a, b
+
+
+@settings(max_examples=400, deadline=None)
+@given(grid_and_segment())
+def test_kernel_line_of_sight_equals_reference(case: tuple) -> None:
+    blocked, a, b = case
+    expected = reference_los(blocked, a, b)
+    assert _k.line_of_sight(blocked, a[0], a[1], b[0], b[1]) is expected
+    assert _k.line_of_sight(blocked, b[0], b[1], a[0], a[1]) is expected
+
+
+def test_kernel_line_of_sight_corner_and_axis_cases() -> None:
+    blocked = np.zeros((3, 3), dtype=bool)
+    blocked[1, 0] = True  # (0, 1): beside the corner the diagonal (0,0)-(1,1) passes through
+    assert not _k.line_of_sight(blocked, 0, 0, 1, 1)
+    assert _k.line_of_sight(blocked, 1, 0, 1, 2)  # along a column beside it
+    assert not _k.line_of_sight(blocked, 0, 0, 0, 2)  # through it
+    assert not _k.line_of_sight(blocked, 0, 1, 0, 1)  # a blocked cell does not see itself
+
+
+@settings(max_examples=300, deadline=None)
+@given(grid_and_segment())
+def test_box_free_counts_the_rectangle(case: tuple) -> None:
+    blocked, a, b = case
+    sat = _k.blocked_sat(blocked)
+    x0, x1 = sorted((a[0], b[0]))
+    y0, y1 = sorted((a[1], b[1]))
+    expected = not blocked[y0 : y1 + 1, x0 : x1 + 1].any()
+    assert _k._box_free(sat, blocked.shape[1] + 1, a[0], a[1], b[0], b[1]) is expected
+    # An empty box means visible: the early exit can never contradict the walk.
+    if expected:
+        assert reference_los(blocked, a, b)
+
+
+@pytest.mark.parametrize("theta", [False, True])
+def test_reused_arrays_give_fresh_results_query_after_query(theta: bool) -> None:
+    rng = np.random.default_rng(11)
+    grid = GridMap(rng.random((30, 40)) < 0.25)
+    free = np.argwhere(~grid.blocked)
+    pairs = [
+        ((int(free[i][1]), int(free[i][0])), (int(free[j][1]), int(free[j][0])))
+        for i, j in rng.integers(0, len(free), size=(40, 2))
+    ]
+    for index, (start, goal) in enumerate(pairs):
+        limit = 25 if index % 5 == 0 else None  # STOPPED searches leave open cells too
+        batch = fast._run_best_first(
+            grid, start, goal, "euclidean", 1.5, False, limit, False, False, theta
+        )
+        fresh = fast._run_best_first(
+            grid, start, goal, "euclidean", 1.5, False, limit, True, False, theta
+        )
+        assert batch[:3] == fresh[:3]
+        np.testing.assert_array_equal(batch[3], fresh[3])
+        # The borrowed arrays are clean again after the batch query.
+        work = fast._WORK.arrays
+        assert work is not None
+        assert np.isinf(work[0]).all() and (work[1] == -1).all() and (work[2] == 0).all()
