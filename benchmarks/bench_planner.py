@@ -13,6 +13,8 @@ other jobs hits all alike; compilation is measured apart, by
   with the per-node record (the default) and with ``record=False``;
 * ``ia-star``: ``plan(..., "ia-star", engine="kernel")`` with its defaults
   (weight ``1 − ln P``, the Fig. 7 child rules, bidirectional smoothing);
+* ``theta-star``: ``plan(..., "theta-star", engine="kernel", record=False)``,
+  the any-angle search whose line-of-sight walks dominate the Moving AI batch;
 * ``reference``: the same A* on the event generator (``engine="reference"``),
   on maps of at most 200×200 cells only (it is slow);
 * ``scipy``: ``scipy.sparse.csgraph.dijkstra(graph, indices=start)`` on the
@@ -215,6 +217,7 @@ class Row:
     astar: float
     astar_lean: float
     ia_star: float
+    theta_star: float
     reference: float | None
     pyastar2d: float | None
     expanded_astar: int
@@ -255,6 +258,9 @@ def measure(case: Case, repeat: int, with_reference: bool) -> Row:
     def ia_star() -> Any:
         return plan(grid, s, g, "ia-star", engine="kernel")
 
+    def theta_star() -> Any:
+        return plan(grid, s, g, "theta-star", engine="kernel", record=False)
+
     def kernel_only() -> Any:
         return kernel_best_first(
             grid,
@@ -273,6 +279,7 @@ def measure(case: Case, repeat: int, with_reference: bool) -> Row:
         "astar": astar,
         "lean": lambda: astar(False),
         "ia": ia_star,
+        "theta": theta_star,
     }
     if with_reference and height * width <= REFERENCE_MAX_CELLS:
         runs["reference"] = lambda: plan(
@@ -308,6 +315,7 @@ def measure(case: Case, repeat: int, with_reference: bool) -> Row:
         astar=astar_t,
         astar_lean=lean_t,
         ia_star=ia_t,
+        theta_star=t["theta"],
         reference=reference_t,
         pyastar2d=pyastar_t,
         expanded_astar=int(found.metrics.expanded),
@@ -365,6 +373,8 @@ def print_table(rows: Sequence[Row], compile_s: float) -> None:
         "×",
         "ia-star",
         "×",
+        "theta-star",
+        "×",
         "reference",
         "×",
         "pyastar2d",
@@ -387,6 +397,8 @@ def print_table(rows: Sequence[Row], compile_s: float) -> None:
             _ratio(r.scipy, r.astar_lean),
             _ms(r.ia_star),
             _ratio(r.scipy, r.ia_star),
+            _ms(r.theta_star),
+            _ratio(r.scipy, r.theta_star),
             _ms(r.reference),
             _ratio(r.scipy, r.reference),
             _ms(r.pyastar2d),
@@ -422,20 +434,22 @@ def markdown(rows: Sequence[Row], compile_s: float, command: str, repeat: int) -
         "per-node record (so it includes `plan`'s validation, record arrays and measures), "
         "`no-rec` the same with `record=False`, `ia-star` "
         "`plan(..., 'ia-star', engine='kernel')` with its defaults (smoothing included), "
+        "`theta-star` `plan(..., 'theta-star', engine='kernel', record=False)`, "
         "`reference` the event generator (maps ≤ 200² only)"
         + (f", `pyastar2d` the C++ A* of {peer} (diagonals may cut corners there)" if peer else "")
         + ". `expanded` counts closed nodes; `ok`: the kernel's A* length equals SciPy's "
         "distance to the goal.",
         "",
-        "| map | kernel | astar | no-rec | ia-star | reference | pyastar2d "
+        "| map | kernel | astar | no-rec | ia-star | theta-star | reference | pyastar2d "
         "| expanded astar / ia-star | ok |",
-        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | :-: |",
+        "| --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | :-: |",
     ]
     for r in rows:
         lines.append(
             f"| {r.case} | {_ratio(r.scipy, r.kernel)} | {_ratio(r.scipy, r.astar)} "
             f"| {_ratio(r.scipy, r.astar_lean)} "
-            f"| {_ratio(r.scipy, r.ia_star)} | {_ratio(r.scipy, r.reference)} "
+            f"| {_ratio(r.scipy, r.ia_star)} | {_ratio(r.scipy, r.theta_star)} "
+            f"| {_ratio(r.scipy, r.reference)} "
             f"| {_ratio(r.scipy, r.pyastar2d)} | {r.expanded_astar} / {r.expanded_ia} "
             f"| {'yes' if r.agree else 'NO'} |"
         )
@@ -455,7 +469,8 @@ def markdown(rows: Sequence[Row], compile_s: float, command: str, repeat: int) -
         f"`ia-star` {span(big, lambda r: r.ia_star)}; on the Moving AI scenarios "
         f"`kernel` {span(moving, lambda r: r.kernel)}, "
         f"`astar` {span(moving, lambda r: r.astar)}, "
-        f"`ia-star` {span(moving, lambda r: r.ia_star)}.",
+        f"`ia-star` {span(moving, lambda r: r.ia_star)}, "
+        f"`theta-star` {span(moving, lambda r: r.theta_star)}.",
         "",
         f"Kernel compilation (or cache load) by `planner.fast.warm_up()`: {compile_s:.2f} s, "
         "excluded from every time above. Building SciPy's graph costs "

@@ -507,11 +507,9 @@ def best_first(
         if theta and p >= 0:
             px = p % width
             py = p // width
-            p_p = (py + 1) * wp + px + 1
         else:
             px = -1
             py = -1
-            p_p = -1
         index = expanded
         expanded += 1
         order[index] = node  # always: reset finds the closed cells here
@@ -564,7 +562,10 @@ def best_first(
                 if use_sat and _box_free(sat, w1, px, py, nx, ny):
                     visible = True  # every cell the walk could touch is free
                 else:
-                    visible = _los_padded(free, wp, p_p, nx - px, ny - py)
+                    # Walked from the child back to p: the visited cells and the
+                    # answer are the same (the test is symmetric), but an obstacle
+                    # that hides c tends to lie near c, so the walk stops sooner.
+                    visible = _los_padded(free, wp, node_p + off_p[k], px - nx, py - ny)
                 if want_trace:
                     ev_kind[ne] = EV_LOS
                     ev_node[ne] = child
