@@ -23,7 +23,7 @@ import math
 import threading
 import time
 import weakref
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 import numpy.typing as npt
@@ -78,6 +78,11 @@ class KernelSearch:
     record : SearchRecord or None
         The per-node arrays, equal to ``SearchRecord.from_events`` of the
         generator; None when ``want_record=False``.
+    centres : ndarray of float64, shape (len(raw_path), 2)
+        The centres of ``raw_path``'s cells in metres, ``(x + 0.5) · res``
+        and ``(y + 0.5) · res``: bit for bit ``GridMap.cell_center`` of each
+        cell, computed in one numpy pass (a 5000-cell path costs ~1 ms as
+        Python tuples, ~20 µs here), for callers that need the points only.
     """
 
     status: SearchStatus
@@ -85,6 +90,7 @@ class KernelSearch:
     expanded: int
     generated: int
     record: SearchRecord | None
+    centres: npt.NDArray[np.float64] = field(default_factory=lambda: np.zeros((0, 2)))
 
 
 def kernel_available() -> bool:
@@ -396,7 +402,18 @@ def _search(out: tuple, grid: GridMap, want_record: bool) -> KernelSearch:
         expanded=int(expanded),
         generated=int(generated),
         record=record,
+        centres=_centres(path, grid.width, grid.resolution),
     )
+
+
+def _centres(flat: npt.NDArray[np.int64], width: int, resolution: float) -> npt.NDArray[np.float64]:
+    # The same float operations as GridMap.cell_center: int -> float, + 0.5, * res.
+    centres = np.empty((flat.shape[0], 2))
+    centres[:, 0] = flat % width
+    centres[:, 1] = flat // width
+    centres += 0.5
+    centres *= resolution
+    return centres
 
 
 def kernel_trace_best_first(

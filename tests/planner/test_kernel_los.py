@@ -87,3 +87,21 @@ def test_reused_arrays_give_fresh_results_query_after_query(theta: bool) -> None
         work = fast._WORK.arrays
         assert work is not None
         assert np.isinf(work[0]).all() and (work[1] == -1).all() and (work[2] == 0).all()
+
+
+@pytest.mark.parametrize("resolution", [1.0, 0.05, 0.3, 7.0 / 3.0])
+def test_centres_equal_cell_center_bit_for_bit(resolution: float) -> None:
+    rng = np.random.default_rng(5)
+    grid = GridMap(rng.random((60, 70)) < 0.2, resolution)
+    free = np.argwhere(~grid.blocked)
+    start = (int(free[0][1]), int(free[0][0]))
+    goal = (int(free[-1][1]), int(free[-1][0]))
+    for theta in (False, True):
+        out = fast._run_best_first(
+            grid, start, goal, "euclidean", 1.0, False, None, False, False, theta
+        )
+        found = fast._search(out, grid, False)
+        assert len(found.raw_path) > 10  # a real path, so the comparison means something
+        expected = np.array([grid.cell_center(c) for c in found.raw_path]).reshape(-1, 2)
+        assert found.centres.shape == expected.shape
+        assert found.centres.tobytes() == expected.tobytes()
