@@ -412,15 +412,15 @@ def _plan_kernel(
         )
         rate, weight = None, 1.0
     status: SearchStatus = outcome.status
-    raw_path: tuple[Cell, ...] = tuple((int(x), int(y)) for x, y in outcome.raw_path)
+    raw_path: tuple[Cell, ...] = outcome.raw_path  # already (int, int) pairs
     if status is not SearchStatus.FOUND:
-        path: tuple[Point, ...] = ()
+        points = _as_points(())
     elif options.get("smoothing"):
-        path = tuple(fast.kernel_smooth(grid, raw_path, options["k"], options["D"]))
+        points = _as_points(fast.kernel_smooth(grid, raw_path, options["k"], options["D"]))
     else:
-        path = tuple(grid.cell_center(cell) for cell in raw_path)
+        # Bit for bit grid.cell_center of each cell, without a Python loop over long paths.
+        points = outcome.centres
     elapsed = time.perf_counter() - begin
-    points = _as_points(path)
     search_record = outcome.record if (record and outcome.record is not None) else None
     return PlanResult(
         algorithm=spec.name,
