@@ -33,12 +33,12 @@ from types import ModuleType
 from typing import Any, Literal
 
 from planner import improved_astar
-from planner.events import Event, SearchFinished
+from planner.events import Event
 from planner.grid import Cell, GridMap
-from planner.heuristics import HEURISTIC_PARAM, Heuristic, resolve_heuristic
+from planner.heuristics import HEURISTIC_PARAM, Heuristic
 from planner.params import ParamInfo
-from planner.search import MAX_EXPANSIONS_PARAM, BestFirstSetup, best_first_events
-from planner.smoothing import final_path_events, smoothing_params
+from planner.search import MAX_EXPANSIONS_PARAM, BestFirstSetup, setup_events
+from planner.smoothing import smoothing_params, with_final_path
 
 EventsFn = Callable[..., Iterator[Event]]
 """``events_fn(grid, start, goal, **options) -> Iterator[Event]``, options already resolved."""
@@ -186,25 +186,16 @@ def best_first_plan_events(
     should_stop: Callable[[], bool] | None = None,
 ) -> Iterator[Event]:
     """A best-first plan's full event stream: search, smoothing if asked, ``PlanFinished``."""
-    finished: SearchFinished | None = None
-    for event in best_first_events(
+    search = setup_events(
+        setup,
         grid,
         start,
         goal,
         algorithm=name,
-        heuristic=resolve_heuristic(setup.heuristic),
-        weight=setup.weight,
-        corner_cutting=setup.corner_cutting,
-        obstacle_rate=setup.obstacle_rate,
-        reported_weight=setup.reported_weight,
         max_expansions=max_expansions,
         should_stop=should_stop,
-    ):
-        if isinstance(event, SearchFinished):
-            finished = event
-        yield event
-    assert finished is not None  # best_first_events always ends with SearchFinished
-    yield from final_path_events(grid, finished, smoothing=smoothing, k=k, D=D)
+    )
+    yield from with_final_path(grid, search, smoothing=smoothing, k=k, D=D)
 
 
 def dijkstra_events(
@@ -285,20 +276,10 @@ def _with_plan_finished(events_fn: EventsFn) -> EventsFn:
     The final path is the raw path's cell centres (these algorithms do not smooth).
     """
 
-    def then_plan_finished(grid: GridMap, inner: Iterator[Event]) -> Iterator[Event]:
-        finished: SearchFinished | None = None
-        for event in inner:
-            if isinstance(event, SearchFinished):
-                finished = event
-            yield event
-        if finished is None:
-            raise RuntimeError(f"{events_fn.__qualname__} ended without a SearchFinished event")
-        yield from final_path_events(grid, finished, smoothing=False)
-
     def events(grid: GridMap, start: Cell, goal: Cell, **options: Any) -> Iterator[Event]:
         # Called here, not inside the generator, so that the module's own checks
         # raise at ``planner.search(...)``, not at the first ``next()``.
-        return then_plan_finished(grid, events_fn(grid, start, goal, **options))
+        return with_final_path(grid, events_fn(grid, start, goal, **options), smoothing=False)
 
     events.__doc__ = events_fn.__doc__
     return events

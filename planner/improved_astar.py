@@ -43,13 +43,13 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterator
 
-from planner.events import Event, SearchFinished
+from planner.events import Event
 from planner.grid import Cell, GridMap
-from planner.heuristics import HEURISTIC_PARAM, Heuristic, resolve_heuristic
+from planner.heuristics import HEURISTIC_PARAM, Heuristic
 from planner.obstacle_rate import obstacle_rate, per_node_weights, weight_from_rate
 from planner.params import ParamInfo
-from planner.search import MAX_EXPANSIONS_PARAM, BestFirstSetup, best_first_events
-from planner.smoothing import final_path_events, smoothing_params
+from planner.search import MAX_EXPANSIONS_PARAM, BestFirstSetup, setup_events
+from planner.smoothing import smoothing_params, with_final_path
 
 NAME = "ia-star"
 """The registered name."""
@@ -190,23 +190,14 @@ def ia_star_events(
         per_node_p=per_node_p,
     )
     # Steps 2–9: A*'s loop with the Fig. 7 child rule and f = g + w·h.
-    finished: SearchFinished | None = None
-    for event in best_first_events(
+    search = setup_events(
+        setup,
         grid,
         start,
         goal,
         algorithm=NAME,
-        heuristic=resolve_heuristic(setup.heuristic),
-        weight=setup.weight,
-        corner_cutting=setup.corner_cutting,
-        obstacle_rate=setup.obstacle_rate,
-        reported_weight=setup.reported_weight,
         max_expansions=max_expansions,
         should_stop=should_stop,
-    ):
-        if isinstance(event, SearchFinished):
-            finished = event
-        yield event
-    assert finished is not None  # best_first_events always ends with SearchFinished
+    )
     # Step 10: bidirectional smoothing (§3.4); step 11: output the path.
-    yield from final_path_events(grid, finished, smoothing=smoothing, k=k, D=D)
+    yield from with_final_path(grid, search, smoothing=smoothing, k=k, D=D)

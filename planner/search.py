@@ -66,7 +66,7 @@ from planner.events import (
     SearchStatus,
 )
 from planner.grid import Cell, GridMap
-from planner.heuristics import Heuristic
+from planner.heuristics import Heuristic, resolve_heuristic
 from planner.moves import children, free_test
 from planner.params import ParamInfo
 
@@ -259,6 +259,32 @@ def best_first_events(
 
     raw_path = rebuild_path(parent, goal) if status is SearchStatus.FOUND else ()
     yield SearchFinished(status, raw_path, expanded, len(g))
+
+
+def setup_events(
+    setup: BestFirstSetup,
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    *,
+    algorithm: str,
+    max_expansions: int | None = None,
+    should_stop: Callable[[], bool] | None = None,
+) -> Iterator[Event]:
+    """:func:`best_first_events` run from an algorithm's :class:`BestFirstSetup`."""
+    return best_first_events(
+        grid,
+        start,
+        goal,
+        algorithm=algorithm,
+        heuristic=resolve_heuristic(setup.heuristic),
+        weight=setup.weight,
+        corner_cutting=setup.corner_cutting,
+        obstacle_rate=setup.obstacle_rate,
+        reported_weight=setup.reported_weight,
+        max_expansions=max_expansions,
+        should_stop=should_stop,
+    )
 
 
 def rebuild_path(parent: dict[Cell, Cell | None], goal: Cell) -> tuple[Cell, ...]:

@@ -426,6 +426,28 @@ def smooth_path(
             return path
 
 
+def with_final_path(
+    grid: GridMap,
+    search: Iterator[Event],
+    *,
+    smoothing: bool,
+    k: float = 1.0,
+    D: float | None = None,
+) -> Iterator[Event]:
+    """A search's events, then its tail (:func:`final_path_events`): one plan's whole stream.
+
+    ``search`` must end with ``SearchFinished`` (every grid search here does).
+    """
+    finished: SearchFinished | None = None
+    for event in search:
+        if isinstance(event, SearchFinished):
+            finished = event
+        yield event
+    if finished is None:
+        raise RuntimeError("the search ended without a SearchFinished event")
+    yield from final_path_events(grid, finished, smoothing=smoothing, k=k, D=D)
+
+
 def final_path_events(
     grid: GridMap,
     finished: SearchFinished,
