@@ -187,7 +187,9 @@ def make_control(gui: viser.GuiApi, info: ParamInfo, value: Any, grid: GridMap) 
             step=_typed(info, step),
             hint=hint,
         )
-    marks = ((low, f"{low:g}"), (high, f"{high:g}")) if info.name == "D" else None
+    marks: tuple[tuple[float, str], ...] | None = (
+        ((low, f"{low:g}"), (high, f"{high:g}")) if info.name == "D" else None
+    )
     return gui.add_slider(
         label,
         _typed(info, low),
