@@ -9,6 +9,7 @@ from typing import Any
 
 from iastar.bench import machine
 from iastar.bench.backends import Backend, make_backend
+from iastar.bench.progress import make_progress
 from iastar.bench.report import Section, write_report
 from iastar.bench.runner import execute
 from iastar.bench.suite import BenchConfig, Suite, resolve
@@ -57,7 +58,8 @@ def run_bench(
     command : str, optional
         The command line, recorded in the report.
     progress : bool, optional
-        Show a rich progress bar with the time left (on ``console``'s stream).
+        Show the progress with the time left on ``console``'s stream: a rich bar on a
+        terminal, a plain line per finished chunk in a log (``iastar.bench.progress``).
     console : rich.console.Console, optional
         Where the progress bar goes (default: stderr).
 
@@ -116,7 +118,7 @@ def _run_suites(
     sections: list[Section] = []
     skipped: list[str] = []
     interrupted = False
-    bar = _progress(console) if progress else None
+    bar = make_progress(console) if progress else None
     try:
         if bar is not None:
             bar.start()
@@ -171,27 +173,3 @@ def _draw(section: Section, out: Path, config: BenchConfig) -> None:
         )
         return
     section.charts = suite.chart(section.plan, section.execution.records, out)
-
-
-def _progress(console: Any | None) -> Any:
-    from rich.console import Console
-    from rich.progress import (
-        BarColumn,
-        MofNCompleteColumn,
-        Progress,
-        TextColumn,
-        TimeElapsedColumn,
-        TimeRemainingColumn,
-    )
-
-    return Progress(
-        TextColumn("{task.description:<15}"),
-        BarColumn(),
-        MofNCompleteColumn(),
-        TextColumn("elapsed"),
-        TimeElapsedColumn(),
-        TextColumn("left"),
-        TimeRemainingColumn(),
-        console=console or Console(stderr=True),
-        transient=False,
-    )

@@ -121,7 +121,11 @@ def register(subparsers: Any) -> None:
     )  # fmt: skip
     plugins.add_argument(parser)
     parser.add_argument("--no-charts", action="store_true", help="do not draw PNG charts")
-    parser.add_argument("--no-progress", action="store_true", help="hide the progress bar")
+    parser.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="show no progress (a bar on a terminal, a line per finished chunk in a log)",
+    )
     parser.set_defaults(func=run)
 
 
@@ -189,7 +193,7 @@ def run(args: argparse.Namespace) -> int:
             config,
             out=args.out,
             command=command or f"iastar bench {args.suite}",
-            progress=not args.no_progress and err.is_terminal,
+            progress=not args.no_progress,
             console=err,
         )
     except ImportError as error:  # no Dask, or a plugin that does not import

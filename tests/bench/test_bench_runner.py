@@ -7,7 +7,6 @@ import os
 import signal
 import subprocess
 import sys
-import time
 from dataclasses import replace
 from pathlib import Path
 
@@ -136,16 +135,23 @@ def test_ctrl_c_with_workers_writes_the_report(tmp_path: Path, movingai_dir: Pat
     out = tmp_path / "report"
     env = {**os.environ, "PYTHONPATH": str(REPO)}
     process = subprocess.Popen(
-        [*CLI_WITH_CTRL_C, "bench", "movingai", "--dir", str(movingai_dir), "--limit", "30",
-         "--workers", "2", "--repeats", "30", "--out", str(out), "--no-charts", "--no-progress"],
+        [*CLI_WITH_CTRL_C, "bench", "movingai", "--dir", str(movingai_dir), "--limit", "10",
+         "--workers", "2", "--repeats", "5", "--out", str(out), "--no-charts"],
         cwd=REPO, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
-    # Twelve chunks (one a map) of about 2,800 plans each: some finish within 30 s even on a
-    # busy machine, and the whole run needs minutes of both cores, so an idle machine is still
-    # running it when Ctrl-C comes (three small maps once finished first there).
-    time.sleep(30)
+    # Twelve chunks, one a map. Stderr is a pipe, so progress comes as a line per finished
+    # chunk: Ctrl-C goes the moment the first chunk is done, with ten or more still to run.
+    assert process.stderr is not None
+    heard: list[str] = []
+    for text in process.stderr:
+        heard.append(text)
+        if text.startswith("movingai") and "queries" in text:
+            break
+    else:
+        pytest.fail(f"no progress line before the run ended: {''.join(heard)}")
     process.send_signal(signal.SIGINT)
-    _, stderr = process.communicate(timeout=300)  # running tasks finish first; slow when busy
+    _, rest = process.communicate(timeout=300)  # running tasks finish first
+    stderr = "".join(heard) + rest
     assert process.returncode == 130, stderr
     data = json.loads((out / "results.json").read_text())
     assert data["interrupted"] is True
