@@ -23,6 +23,8 @@ import pytest
 
 pytest.importorskip("distributed", reason="pip install 'iastar[cluster]'")
 
+from interrupting import CLI_WITH_CTRL_C, wait_for_first_chunk
+
 from iastar.bench import BenchConfig, run_bench
 from iastar.bench.backends import make_backend
 from iastar.bench.movingai import build
@@ -31,13 +33,6 @@ from iastar.bench.runner import execute
 from iastar.bench.work import WorkerSetup
 
 REPO = Path(__file__).resolve().parents[2]
-CLI_WITH_CTRL_C = [
-    sys.executable, "-c",
-    "import runpy, signal; signal.signal(signal.SIGINT, signal.default_int_handler); "
-    "runpy.run_module('iastar.cli', run_name='__main__', alter_sys=True)",
-]  # fmt: skip
-"""The CLI in a child that handles Ctrl-C even when the tests were started with SIGINT ignored
-(a shell's background job): the signal's disposition would otherwise pass to the child."""
 DASK = Path(sys.executable).with_name("dask")
 SMALL_MAPS = ("arena2", "ht_chantry", "Boston_0_256")
 
@@ -273,20 +268,21 @@ def test_ctrl_c_from_a_terminal_stops_a_local_cluster_run(small_dir: Path, tmp_p
     process = subprocess.Popen(
         [*CLI_WITH_CTRL_C, "bench", "movingai", "--dir", str(small_dir),
          "--cluster", "local", "--workers", "2", "--repeats", "5", "--out", str(out),
-         "--no-charts", "--no-progress"],
+         "--no-charts"],
         cwd=REPO, env={**os.environ, "PYTHONPATH": str(REPO)}, start_new_session=True,
         stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
     )  # fmt: skip
-    # No scheduler to watch from here: give it time to start (slow on a busy machine). What
-    # counts is that the command, not the workers, decides: it writes what finished (maybe
-    # nothing yet) and exits 130.
-    time.sleep(30)
+    # Stderr is a pipe, so progress comes as a line per finished chunk: Ctrl-C goes to the
+    # whole group (the workers too) once one chunk is done. What counts is that the command,
+    # not the workers, decides: it writes what finished and exits 130.
+    heard = wait_for_first_chunk(process)
     os.killpg(process.pid, signal.SIGINT)
-    _, stderr = process.communicate(timeout=300)  # running tasks finish first; slow when busy
+    _, rest = process.communicate(timeout=300)  # running tasks finish first; slow when busy
+    stderr = "".join(heard) + rest
     assert process.returncode == 130, stderr
     data = json.loads((out / "results.json").read_text())
     suite = data["suites"][0]
     assert data["interrupted"] is True
-    assert 0 <= suite["queries_done"] < suite["queries_total"]
+    assert 0 < suite["queries_done"] < suite["queries_total"]
     assert len(data["runs"]) == 3 * suite["queries_done"]
     assert "Traceback" not in stderr

@@ -11,18 +11,12 @@ from dataclasses import replace
 from pathlib import Path
 
 import pytest
+from interrupting import CLI_WITH_CTRL_C, wait_for_first_chunk
 
 from iastar.bench import BenchConfig, run_bench, runner, work
 from iastar.bench.records import MapSource, Query, RunRecord, Variant
 
 REPO = Path(__file__).resolve().parents[2]
-CLI_WITH_CTRL_C = [
-    sys.executable, "-c",
-    "import runpy, signal; signal.signal(signal.SIGINT, signal.default_int_handler); "
-    "runpy.run_module('iastar.cli', run_name='__main__', alter_sys=True)",
-]  # fmt: skip
-"""The CLI in a child that handles Ctrl-C even when the tests were started with SIGINT ignored
-(a shell's background job): the signal's disposition would otherwise pass to the child."""
 SMALL_MAPS = ("arena2", "ht_chantry", "Boston_0_256")
 
 
@@ -141,14 +135,7 @@ def test_ctrl_c_with_workers_writes_the_report(tmp_path: Path, movingai_dir: Pat
     )  # fmt: skip
     # Twelve chunks, one a map. Stderr is a pipe, so progress comes as a line per finished
     # chunk: Ctrl-C goes the moment the first chunk is done, with ten or more still to run.
-    assert process.stderr is not None
-    heard: list[str] = []
-    for text in process.stderr:
-        heard.append(text)
-        if text.startswith("movingai") and "queries" in text:
-            break
-    else:
-        pytest.fail(f"no progress line before the run ended: {''.join(heard)}")
+    heard = wait_for_first_chunk(process)
     process.send_signal(signal.SIGINT)
     _, rest = process.communicate(timeout=300)  # running tasks finish first
     stderr = "".join(heard) + rest
