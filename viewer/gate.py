@@ -114,6 +114,7 @@ def install_gate(server: viser.ViserServer, *, allow_origins: Iterable[Origin | 
     gate = Gate(server, OriginPolicy(allow_origins))
     wire.hook(server, on_handshake=gate.check_handshake, on_frame=gate.filter)
     wire.on_disconnect(server, gate.forget_client)
+    wire.route_upload_acks(server)
     return gate
 
 

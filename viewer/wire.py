@@ -15,9 +15,15 @@ its callables:
   if anything, viser receives.
 
 It also frees what viser keeps for an upload the gate abandons
-(:func:`drop_upload`). In the package, this module alone touches viser's
-private attributes (the tests' ``tests/viewer/viewer_clients.py`` does too);
-``pyproject.toml`` pins ``viser==1.1.1`` for that reason.
+(:func:`drop_upload`), and sends viser's upload acknowledgements to the
+uploading tab alone (:func:`route_upload_acks`): viser broadcasts them into
+the buffer it replays to every new tab, under a key that is new for every part
+of every upload, so they would pile up there for as long as the server runs
+(and show one tab's upload progress in every other).
+
+In the package, this module alone touches viser's private attributes (the
+tests' ``tests/viewer/viewer_clients.py`` does too); ``pyproject.toml`` pins
+``viser==1.1.1`` for that reason.
 """
 
 from __future__ import annotations
@@ -28,6 +34,7 @@ from collections.abc import Awaitable, Callable
 from typing import Any
 
 import viser
+from viser._messages import FileTransferPartAck
 from websockets.asyncio.server import Server, ServerConnection
 from websockets.http11 import Request, Response
 
@@ -191,3 +198,38 @@ def buffered_upload_bytes(server: viser.ViserServer) -> int:
     for client in list(server._connected_clients.values()):
         states.extend(client.gui._current_file_upload_states.values())
     return sum(len(part) for state in states for part in list(state["parts"].values()))
+
+
+class _AcksToUploader:
+    """viser's shared-GUI message interface, with upload acks sent to their uploader only."""
+
+    def __init__(self, server: viser.ViserServer, interface: Any) -> None:
+        self._server = server
+        self._interface = interface
+
+    def queue_message(self, message: Any) -> None:
+        if not isinstance(message, FileTransferPartAck):
+            self._interface.queue_message(message)
+            return
+        # viser queues the ack while it handles the part, before it forgets the transfer.
+        state = self._server.gui._current_file_upload_states.get(message.transfer_uuid)
+        if state is not None:
+            send_to_client(self._server, state["client_id"], message)
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self._interface, name)
+
+
+def route_upload_acks(server: viser.ViserServer) -> None:
+    """Send the shared GUI's upload acknowledgements to the uploading tab, not to every tab."""
+    gui = server.gui
+    if not isinstance(gui._websock_interface, _AcksToUploader):
+        # A stand-in, not a WebsockServer: it forwards every other call to the real one.
+        gui._websock_interface = _AcksToUploader(server, gui._websock_interface)  # type: ignore[assignment]
+
+
+def buffered_acks(server: viser.ViserServer) -> int:
+    """Upload acknowledgements in the buffer replayed to new tabs (for tests and benchmarks)."""
+    buffer = server._websock_server._broadcast_buffer
+    with buffer.buffer_lock:
+        return sum(isinstance(m, FileTransferPartAck) for m in buffer.message_from_id.values())

@@ -525,6 +525,32 @@ def test_a_good_upload_still_loads(app: ViewerApp, tabs: tuple[RawClient, RawCli
     assert_consistent(app, hostile, bystander)
 
 
+def test_upload_acks_reach_the_uploader_only_and_do_not_pile_up(
+    app: ViewerApp, tabs: tuple[RawClient, RawClient]
+) -> None:
+    """viser broadcasts each part's ack into the buffer every new tab is sent, one key per part."""
+    uploader, bystander = tabs
+    button = uuid(app, "Upload map")
+    parts = 0
+    for n in range(3):
+        revision = app.session.revision
+        content = b"......\n.##...\n......\n" + b"......\n" * n
+        uploader.upload(button, f"tiny{n}.txt", content, part=8)  # several parts each
+        parts += -(-len(content) // 8)
+        assert wait(lambda revision=revision: app.session.revision > revision)
+    assert wait(lambda: len(uploader.messages("FileTransferPartAck")) == parts)
+    last = uploader.messages("FileTransferPartAck")[-1]
+    assert last["transferred_bytes"] == last["total_bytes"]
+    assert bystander.messages("FileTransferPartAck") == []
+    assert wire.buffered_acks(app.server) == 0
+    newcomer = RawClient(app.url)
+    try:
+        assert wait(lambda: newcomer.messages("GuiUpdateMessage"))  # the replay has come
+        assert newcomer.messages("FileTransferPartAck") == []
+    finally:
+        newcomer.close()
+
+
 def test_upload_error_does_not_show_server_paths(
     app: ViewerApp, tabs: tuple[RawClient, RawClient]
 ) -> None:
