@@ -21,8 +21,10 @@ Examples
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+import numpy.typing as npt
 
 from maps.errors import MapFormatError
 from maps.limits import DEFAULT_MAX_CELLS, check_cell_count, decode_text
@@ -77,31 +79,28 @@ def parse(
     if width == 0:
         raise MapFormatError(path, 1, 1, found="an empty first row", expected=f"{_ALPHABET}")
     check_cell_count(path, width, len(rows), max_cells, line=1)
-    marks: dict[str, Cell] = {}
     height = len(rows)
-    occupancy = np.zeros((height, width), dtype=bool)
-    for index, row in enumerate(rows):
-        line = index + 1
-        if len(row) != width:
-            raise MapFormatError(
-                path,
-                line,
-                min(len(row), width) + 1,
-                found=f"a row of {len(row)} characters",
-                expected=f"{width} characters, as in row 1",
-            )
-        y = height - 1 - index  # top row of the file is the top row of the map
-        for x, char in enumerate(row):
-            if char == OBSTACLE:
-                occupancy[y, x] = True
-            elif char in (START, GOAL):
-                if char in marks:
-                    raise MapFormatError(
-                        path, line, x + 1, found=f"a second '{char}'", expected=f"one '{char}'"
-                    )
-                marks[char] = (x, y)
-            elif char != FREE:
-                raise MapFormatError(path, line, x + 1, found=repr(char), expected=_ALPHABET)
+    # The file is read in order, so the first problem in reading order is the one reported:
+    # the characters of the rows before a row of the wrong width come first.
+    short = next((index for index, row in enumerate(rows) if len(row) != width), height)
+    chars = _char_codes(rows[:short], width)
+    _check_chars(chars, path)
+    if short < height:
+        row = rows[short]
+        raise MapFormatError(
+            path,
+            short + 1,
+            min(len(row), width) + 1,
+            found=f"a row of {len(row)} characters",
+            expected=f"{width} characters, as in row 1",
+        )
+    chars = chars[::-1]  # the top row of the file is the top row of the map
+    occupancy = chars == ord(OBSTACLE)
+    marks: dict[str, Cell] = {}
+    for mark in (START, GOAL):
+        ys, xs = np.nonzero(chars == ord(mark))
+        if len(xs):
+            marks[mark] = (int(xs[0]), int(ys[0]))
     pairs: tuple[StartGoal, ...] = ()
     if len(marks) == 1:
         (only,) = marks
@@ -114,6 +113,39 @@ def parse(
     grid = _grid(occupancy, resolution, path)
     name = path.stem if path is not None else "text"
     return LoadedMap(grid, name, "", pairs, source=None if path is None else str(path))
+
+
+def _char_codes(rows: list[str], width: int) -> npt.NDArray[np.uint8] | npt.NDArray[np.uint32]:
+    """The rows' characters as an ``(len(rows), width)`` array of code points, in one pass.
+
+    One byte per cell for an ASCII file (the usual case), four otherwise.
+    """
+    text = "".join(rows)
+    if text.isascii():
+        codes: npt.NDArray[Any] = np.frombuffer(text.encode("ascii"), dtype=np.uint8)
+    else:  # surrogatepass: a lone surrogate is reported as an unknown character, not a crash
+        codes = np.frombuffer(text.encode("utf-32-le", "surrogatepass"), dtype="<u4")
+    return codes.reshape(len(rows), width)
+
+
+def _check_chars(chars: npt.NDArray[Any], path: Path | None) -> None:
+    """Raise for the first unknown character or second ``S``/``G``, in reading order."""
+    flat = chars.ravel()
+    problems: list[tuple[int, str, str]] = []  # (index in reading order, found, expected)
+    known = np.isin(flat, [ord(c) for c in (FREE, OBSTACLE, START, GOAL)])
+    if not known.all():
+        index = int(np.argmin(known))
+        problems.append((index, repr(chr(flat[index])), _ALPHABET))
+    for mark in (START, GOAL):
+        at = np.flatnonzero(flat == ord(mark))
+        if len(at) > 1:
+            problems.append((int(at[1]), f"a second '{mark}'", f"one '{mark}'"))
+    if problems:
+        index, found, expected = min(problems)
+        width = chars.shape[1]
+        raise MapFormatError(
+            path, index // width + 1, index % width + 1, found=found, expected=expected
+        )
 
 
 def _grid(occupancy: np.ndarray, resolution: float, path: Path | None) -> GridMap:

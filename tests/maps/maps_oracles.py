@@ -201,3 +201,35 @@ def brute_inflation(occupancy: np.ndarray, resolution: float, radius: float) -> 
                 for ox, oy in obstacles
             )
     return result
+
+
+# -- text grids, cell by cell ----------
+def read_text_grid(
+    content: str,
+) -> tuple[np.ndarray, dict[str, tuple[int, int]]] | tuple[int, int, str]:
+    """A text grid read one character at a time, as a person would check it.
+
+    Returns ``(occupancy [y, x] with row 0 at the bottom, {"S": (x, y), "G": (x, y)})``,
+    or, for a bad file, ``(line, column, found)`` of the first problem in reading order.
+    Only for well-formed line endings and non-empty first rows (what the tests generate).
+    """
+    rows = [row.rstrip(" \t") for row in content.split("\n")]
+    while rows and rows[-1] == "":
+        rows.pop()
+    width, height = len(rows[0]), len(rows)
+    occupancy = np.zeros((height, width), dtype=bool)
+    marks: dict[str, tuple[int, int]] = {}
+    for number, row in enumerate(rows, start=1):
+        if len(row) != width:
+            return (number, min(len(row), width) + 1, f"a row of {len(row)} characters")
+        for column, char in enumerate(row, start=1):
+            x, y = column - 1, height - number
+            if char == "#":
+                occupancy[y, x] = True
+            elif char in "SG":
+                if char in marks:
+                    return (number, column, f"a second '{char}'")
+                marks[char] = (x, y)
+            elif char != ".":
+                return (number, column, repr(char))
+    return occupancy, marks
