@@ -4,10 +4,12 @@ action from another tab is answered within a second (real server, real sockets).
 The plain action is a change of "Edit mode"; its answer is the mode text the
 server redraws for every tab, so it waits for whatever holds the session.
 
-A 1000×1000 upload is the one case allowed "about a second" (:data:`HEAVY_S`)
-rather than one: the session lock is held for a tenth of that, but the single
-render thread draws the new million-cell scene before it draws the other tab's
-change. A freeze, as before the runner and the bounds, lasted 20 s and more.
+A 1000×1000 upload is held to the same second as every other hostile message
+(:data:`test_hostile.ANSWER_S`): the text is read in one numpy pass and the
+session lock is held for a tenth of a second, so the single render thread's
+drawing of the new million-cell scene is what the other tab waits for
+(0.15–0.3 s on a loaded 2-core machine). A freeze, as before the runner and the
+bounds, lasted 20 s and more.
 """
 
 from __future__ import annotations
@@ -21,9 +23,6 @@ from raw_client import RawClient
 from test_hostile import ANSWER_S, control, no_traceback, uuid, wait  # noqa: F401
 
 from viewer.app import ViewerApp
-
-HEAVY_S = 1.5
-"""Longest answer allowed while the server opens a 1000×1000 upload ("about a second")."""
 
 
 @pytest.fixture(scope="module")
@@ -75,7 +74,7 @@ def test_a_heavy_upload_does_not_hold_up_another_tab(app: ViewerApp) -> None:
         answers.append(answer_to_edit_mode(app, bystander))
         assert None not in answers
         slowest = max(a for a in answers if a is not None)
-        assert slowest < HEAVY_S, f"a plain action waited {slowest:.2f} s ({len(answers)} tries)"
+        assert slowest < ANSWER_S, f"a plain action waited {slowest:.2f} s ({len(answers)} tries)"
     finally:
         heavy.close()
         bystander.close()
