@@ -50,6 +50,7 @@ from websockets.asyncio.server import ServerConnection
 from websockets.http11 import Request, Response
 
 from viewer import wire
+from viewer.crossing import CrossedValues
 from viewer.origin import Origin, OriginPolicy
 from viewer.uploads import MAX_UPLOAD_BYTES, UploadLedger, UploadRefused
 from viewer.wire import ClientInput
@@ -115,6 +116,7 @@ def install_gate(server: viser.ViserServer, *, allow_origins: Iterable[Origin | 
     wire.hook(server, on_handshake=gate.check_handshake, on_frame=gate.filter)
     wire.on_disconnect(server, gate.forget_client)
     wire.route_upload_acks(server)
+    wire.after_gui_update(server, gate.after_update)
     return gate
 
 
@@ -140,6 +142,7 @@ class Gate:
         self.server = server
         self.origins = origins
         self.uploads = uploads or UploadLedger()
+        self.crossing = CrossedValues()
         self._logged: set[str] = set()
         self._introduced: set[int] = set()  # tabs whose first camera message passed
         self._lock = threading.Lock()
@@ -328,14 +331,30 @@ class Gate:
         client = wire.registered(self.server, client_id)
         if client is None:
             return
-        handle = refusal.reset
-        if handle is not None and not isinstance(
-            handle, (viser.GuiButtonHandle, viser.GuiUploadButtonHandle)
-        ):
+        if refusal.reset is not None:
             # Put the sender's control back where every other tab (and the server) has it.
-            reset = _messages.GuiUpdateMessage(handle._impl.uuid, {"value": handle.value})
-            wire.send_to_client(self.server, client_id, reset)
+            self._send_value(client_id, refusal.reset)
         client.add_notification(refusal.title, refusal.notice, auto_close_seconds=8.0, color="red")
+
+    def after_update(self, client_id: int, uuid: str) -> None:
+        """A GUI value from ``client_id`` was applied: if it crossed another tab's, show it to all.
+
+        Sent to every tab, the sender included, in the one stream viser sends every tab's
+        changes in, so it arrives after the value it overrode (a message to the sender
+        alone travels in another stream, and could arrive before it).
+        """
+        if self.crossing.crossed(client_id, uuid):
+            handle = self.server.gui._gui_input_handle_from_uuid.get(uuid)
+            if handle is not None and not isinstance(
+                handle, (viser.GuiButtonHandle, viser.GuiUploadButtonHandle)
+            ):
+                wire.broadcast(self.server, _value_message(handle))
+
+    def _send_value(self, client_id: int, handle: wire.ClientInput) -> None:
+        """Show ``client_id`` the value the server (and every other tab) has for ``handle``."""
+        if isinstance(handle, (viser.GuiButtonHandle, viser.GuiUploadButtonHandle)):
+            return  # a button shows no value
+        wire.send_to_client(self.server, client_id, _value_message(handle))
 
     def _log_once(self, key: str, text: str) -> None:
         with self._lock:
@@ -427,6 +446,11 @@ def _shown(value: Any) -> str:
 
 
 # -- message shapes, read from viser's own message declarations --------------------------------
+
+
+def _value_message(handle: Any) -> _messages.GuiUpdateMessage:
+    """The message that shows ``handle``'s current value."""
+    return _messages.GuiUpdateMessage(handle._impl.uuid, {"value": handle.value})
 
 
 def _check_fields(message_cls: type, mapping: dict[str, Any]) -> None:

@@ -19,7 +19,8 @@ It also frees what viser keeps for an upload the gate abandons
 uploading tab alone (:func:`route_upload_acks`): viser broadcasts them into
 the buffer it replays to every new tab, under a key that is new for every part
 of every upload, so they would pile up there for as long as the server runs
-(and show one tab's upload progress in every other).
+(and show one tab's upload progress in every other). :func:`after_gui_update`
+calls back once viser has applied (and broadcast) a GUI value.
 
 In the package, this module alone touches viser's private attributes (the
 tests' ``tests/viewer/viewer_clients.py`` does too); ``pyproject.toml`` pins
@@ -34,6 +35,7 @@ from collections.abc import Awaitable, Callable
 from typing import Any
 
 import viser
+from viser import _messages
 from viser._messages import FileTransferPartAck
 from websockets.asyncio.server import Server, ServerConnection
 from websockets.http11 import Request, Response
@@ -172,9 +174,26 @@ def registered(server: viser.ViserServer, client_id: int) -> viser.ClientHandle 
     return server._connected_clients.get(client_id)
 
 
+def after_gui_update(server: viser.ViserServer, callback: Callable[[int, str], None]) -> None:
+    """Call ``callback(client_id, uuid)`` after viser has applied and broadcast a GUI value.
+
+    viser runs a message type's handlers in the order they were registered, each to its
+    end, and its own GUI handler was registered when the server was made.
+    """
+    server._websock_server.register_handler(
+        _messages.GuiUpdateMessage,
+        lambda client_id, message: callback(client_id, message.uuid),
+    )
+
+
 def on_disconnect(server: viser.ViserServer, callback: Callable[[int], None]) -> None:
     """Call ``callback(client_id)`` when any websocket closes, registered with viser or not."""
     server._websock_server.on_client_disconnect(lambda connection: callback(connection.client_id))
+
+
+def broadcast(server: viser.ViserServer, message: Any) -> None:
+    """Queue one viser message for every client, in the stream of viser's own broadcasts."""
+    server._websock_server.queue_message(message)
 
 
 def send_to_client(server: viser.ViserServer, client_id: int, message: Any) -> None:
