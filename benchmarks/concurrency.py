@@ -26,7 +26,7 @@ import sys
 import threading
 import time
 
-from viewer_load import RawClient, TracebackCounter, controls, mismatches, random_edit
+from viewer_load import RawClient, TracebackCounter, controls, mismatches, panel, random_edit
 
 from viewer.app import ViewerApp
 
@@ -63,7 +63,7 @@ def main(argv: list[str] | None = None) -> int:
     def edit(index: int) -> None:
         rng = random.Random(args.seed + index)
         while time.monotonic() < deadline and counts[index] < args.edits and tabs[index].open:
-            random_edit(rng, app, tabs[index])
+            random_edit(rng, panel(app), tabs[index])
             counts[index] += 1
             time.sleep(rng.uniform(0.0, 0.01))
 

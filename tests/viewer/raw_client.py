@@ -13,6 +13,7 @@ from __future__ import annotations
 import threading
 import time
 import uuid as uuid_module
+from collections import deque
 from collections.abc import Callable
 from typing import Any
 
@@ -39,7 +40,10 @@ def decode_frame(frame: bytes) -> list[dict[str, Any]]:
 
 
 class RawClient:
-    """One tab: ``RawClient(url)`` connects and (by default) registers with a camera message."""
+    """One tab: ``RawClient(url)`` connects and (by default) registers with a camera message.
+
+    ``keep`` bounds how many messages it remembers each way (all by default).
+    """
 
     def __init__(
         self,
@@ -47,6 +51,7 @@ class RawClient:
         *,
         origin: str | None = "same",
         register: bool = True,
+        keep: int | None = None,
     ) -> None:
         ws_url = url.replace("http://", "ws://")
         headers: dict[str, str] = {}
@@ -62,8 +67,9 @@ class RawClient:
             open_timeout=10,
             compression=None,
         )
-        self.received: list[Received] = []
-        self.sent: list[Received] = []
+        # Everything heard and said, or the last ``keep`` (a long soak need not hold them all).
+        self.received: deque[Received] = deque(maxlen=keep)
+        self.sent: deque[Received] = deque(maxlen=keep)
         self.close_code: int | None = None
         self._lock = threading.Lock()
         self._thread = threading.Thread(target=self._read, daemon=True)
@@ -141,7 +147,7 @@ class RawClient:
         with self._lock:
             events = [
                 (t, m["updates"]["value"])
-                for t, m in self.received + self.sent
+                for t, m in [*self.received, *self.sent]
                 if m["type"] == "GuiUpdateMessage" and m["uuid"] == uuid and "value" in m["updates"]
             ]
         if not events:
