@@ -19,6 +19,12 @@ REPAIR      ``index`` (``expanded_before``); the ``RouteRepairStarted`` itself i
 ==========  =====================================================================
 
 Unused fields hold -1 (ints) or nan (floats).
+
+The events after ``SearchFinished`` (smoothing, ``PlanFinished``) are kept as
+they were yielded in :attr:`EventLog.tail` when the log was folded from a
+stream (the generator's, a registered plugin's, a trace file's). The kernel
+logs none (its smoothing ran compiled): its ``tail`` is None, and
+:mod:`planner.replay` rebuilds the smoothing from the raw path and the options.
 """
 
 from __future__ import annotations
@@ -38,6 +44,7 @@ from planner.events import (
     NodeImproved,
     NodeOpened,
     RouteRepairStarted,
+    SearchFinished,
 )
 from planner.grid import Cell
 
@@ -83,6 +90,9 @@ class EventLog:
     open_size: npt.NDArray[np.int64]
     iterations: tuple[AntIteration, ...] = ()
     repairs: tuple[RouteRepairStarted, ...] = ()
+    tail: tuple[Event, ...] | None = None
+    """The events after ``SearchFinished``, ``PlanFinished`` last, as the stream yielded them;
+    None when none were logged (the kernel's log)."""
 
     def __post_init__(self) -> None:
         for array in (
@@ -103,7 +113,8 @@ class EventLog:
 
     @classmethod
     def from_events(cls, events: Iterable[Event]) -> EventLog:
-        """The log of the search events in ``events`` (other kinds are left out)."""
+        """The log of the search events in ``events``; what follows a ``SearchFinished`` is the
+        :attr:`tail` (None when the events hold no ``SearchFinished``)."""
         kind: list[int] = []
         cell: list[Cell] = []
         parent: list[Cell] = []
@@ -117,8 +128,13 @@ class EventLog:
         repairs: list[RouteRepairStarted] = []
         nan = math.nan
         none = (-1, -1)
+        tail: list[Event] | None = None
         for event in events:
-            if isinstance(event, NodeExpanded):
+            if tail is not None:
+                tail.append(event)
+            elif isinstance(event, SearchFinished):
+                tail = []
+            elif isinstance(event, NodeExpanded):
                 kind.append(EXPANDED)
                 cell.append(event.cell)
                 parent.append(event.parent if event.parent is not None else none)
@@ -183,6 +199,7 @@ class EventLog:
             open_size=np.array(open_size, dtype=np.int64),
             iterations=tuple(iterations),
             repairs=tuple(repairs),
+            tail=None if tail is None else tuple(tail),
         )
 
     def event(self, i: int) -> Event:
@@ -213,7 +230,10 @@ class EventLog:
             yield next(ants) if int(self.kind[i]) == ANT else self.event(i)
 
     def equals(self, other: EventLog) -> bool:
-        """Whether two logs hold the same entries in the same order (nan equal to nan)."""
+        """Whether two logs hold the same search entries in the same order (nan equal to nan).
+
+        The :attr:`tail` is left out: the kernel's log has none to compare.
+        """
         pairs = (
             (self.kind, other.kind),
             (self.cell, other.cell),

@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 import time
 from collections.abc import Iterable, Iterator, Mapping
+from itertools import chain
 from typing import Any
 
 import numpy as np
@@ -252,15 +253,19 @@ def result_from_events(
 
     ``metrics.time_s`` is the time spent consuming ``events``: the planning time
     when they are a live search, the reading time when they were made already
-    (a trace file's).
+    (a trace file's). With ``log`` the log keeps the events after ``SearchFinished`` as
+    its ``tail``: the smoothing the stream itself did.
     """
     started: SearchStarted | None = None
     finished: SearchFinished | None = None
     final: PlanFinished | None = None
     kept: list[Event] = []
     keep = kept.append if (record or log) else None
+    tail: list[Event] = []  # what follows SearchFinished, for the log
     begin = time.perf_counter()
     for event in events:
+        if finished is not None and log:
+            tail.append(event)
         if keep is not None and isinstance(event, LOGGED_EVENTS):
             keep(event)
         if isinstance(event, SearchStarted):
@@ -289,7 +294,7 @@ def result_from_events(
         metrics=compute_metrics(elapsed, finished.expanded, finished.generated, path),
         options=dict(options),
         engine=engine,
-        log=EventLog.from_events(kept) if log else None,
+        log=EventLog.from_events(chain(kept, (finished,), tail)) if log else None,
         query=query,
     )
 

@@ -13,6 +13,12 @@ Steps are defined by event types, never by an algorithm's name:
 * then one step per ``SegmentChecked`` of the smoothing, if the plan smoothed;
 * then one final step, the finished plan.
 
+The smoothing steps are the events the plan's own stream yielded after
+``SearchFinished`` when its log kept them (``EventLog.tail``: the generator's,
+a plugin's, a trace file's), whatever smoothing they describe; only a log
+without them (the kernel's) has them rebuilt from the raw path and the
+smoothing options (:func:`post_search_events`).
+
 Position ``t`` runs from 0 to ``steps``: 0 is "S is in OPEN, nothing expanded";
 ``t ≤ search_steps`` is the search after ``t`` steps, including the children
 those steps opened; ``search_steps + j`` is the j-th smoothing check;
@@ -120,11 +126,18 @@ class ReplayState:
         return int(self.open_cells.shape[0])
 
 
-def post_search_events(result: PlanResult) -> list[Event]:
+def post_search_events(result: PlanResult, log: EventLog | None = None) -> list[Event]:
     """The events the plan yielded after ``SearchFinished`` (smoothing and ``PlanFinished``).
 
-    They follow from the result alone: no search is run.
+    The recorded ones when the log (``log``, else ``result.log``) kept them
+    (``EventLog.tail``: the stream's own, be it the generator's, a registered
+    plugin's or a trace file's), so a replay shows what the planner did. Otherwise
+    (the kernel's log has none, its smoothing ran compiled) they are rebuilt from the
+    raw path and the smoothing options (:mod:`planner.final_path`). No search is run.
     """
+    log = result.log if log is None else log
+    if log is not None and log.tail is not None:
+        return list(log.tail)
     query = result.query
     if query is None:
         return []
@@ -141,6 +154,11 @@ def post_search_events(result: PlanResult) -> list[Event]:
             D=options.get("D"),
         )
     )
+
+
+def rebuilds_post_search(result: PlanResult) -> bool:
+    """Whether :func:`post_search_events` rebuilds the tail (the log kept none)."""
+    return result.log is None or result.log.tail is None
 
 
 class Replay:
@@ -202,7 +220,7 @@ class Replay:
                 query.grid, query.start, query.goal, query.algorithm, **dict(query.options)
             )
             log = EventLog.from_events(events)
-        return cls(result, log, post_search_events(result))
+        return cls(result, log, post_search_events(result, log))
 
     # -- the state at t -------------------------------------------------------------------------
     def phase_at(self, t: int) -> Phase:

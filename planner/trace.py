@@ -382,8 +382,8 @@ def _events_of(
 
 def _stream_of_log(result: PlanResult, start: Cell, goal: Cell) -> list[Event] | None:
     """The whole stream of a result with a log: its search events between ``SearchStarted``
-    and ``SearchFinished``, then the tail the result implies; None if the tail is not the
-    result's (a search that ends its stream its own way)."""
+    and ``SearchFinished``, then its tail (the log's own, else rebuilt from the result);
+    None if a rebuilt tail is not the result's (a search that ended its stream its own way)."""
     assert result.log is not None
     tail = post_search_events(result)
     final = tail[-1] if tail else None

@@ -17,7 +17,7 @@ import planner
 import planner.params
 from planner.errors import PlannerError
 from planner.grid import GridMap
-from planner.replay import Replay
+from planner.replay import Replay, rebuilds_post_search
 from planner.result import PlanResult
 from viewer import mapio
 from viewer.errors import MapRejected, OptionRefused, SessionError
@@ -89,21 +89,26 @@ def run_plan(
 EAGER_SMOOTHING_CELLS = 64
 """Replay the smoothing at once when the raw path has at most this many cells.
 
-The replay's smoothing steps are the reference smoother's events, rebuilt in
-Python from the raw path, while the plan's own smoothing ran compiled. A long
-path's are left to the runner so that an edit is drawn as soon as its plan is
-ready: until they arrive the replay ends one step after T, where the final path
-is already shown, and then grows by the smoothing checks.
+When the plan's log holds no smoothing events (the kernel's: its smoothing ran
+compiled), the replay's are the reference smoother's, rebuilt in Python from the
+raw path. A long path's are left to the runner so that an edit is drawn as soon
+as its plan is ready: until they arrive the replay ends one step after T, where
+the final path is already shown, and then grows by the smoothing checks. A log
+that kept its stream's own smoothing events is replayed whole at once.
 """
 
 
 def replay_of(result: PlanResult) -> tuple[Replay, bool]:
     """The replay of ``result`` and whether it is complete (its smoothing steps included).
 
-    A result with a log and a long raw path gets the search steps only, at once;
-    :func:`complete_replay` adds the smoothing steps.
+    A result whose log kept no smoothing events and whose raw path is long gets the
+    search steps only, at once; :func:`complete_replay` adds the rebuilt smoothing steps.
     """
-    if result.log is not None and len(result.raw_path) > EAGER_SMOOTHING_CELLS:
+    if (
+        result.log is not None
+        and rebuilds_post_search(result)
+        and len(result.raw_path) > EAGER_SMOOTHING_CELLS
+    ):
         return Replay(result, result.log, []), False
     return Replay.from_result(result), True
 

@@ -7,8 +7,10 @@ from scratch, independently of the record, the log and the replay's indexes.
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 
 import numpy as np
+import own_smoothing
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
@@ -25,9 +27,11 @@ from planner.events import (
     PathNodeKept,
     SearchFinished,
     SegmentChecked,
+    SmoothingFinished,
 )
 from planner.grid import Cell, GridMap
 from planner.replay import Replay
+from planner.smoothing import smoothing_params
 
 
 def brute_state(events: list[Event], t: int) -> dict[str, object]:
@@ -231,3 +235,91 @@ def test_aco_steps_are_its_iterations_by_event_type() -> None:
             assert state.best_path == iteration.best_path
     first_found = next(i for i, e in enumerate(iterations, start=1) if e.best_path)
     assert replay.goal_step == first_found
+
+
+# -- a plan's own post-search events --------------------------------------------------------------
+OWN_GRID = GridMap(np.zeros((10, 12), dtype=bool)).with_cells(
+    [(5, y) for y in range(2, 8)], blocked=True
+)
+OWN_S, OWN_G = (1, 1), (10, 8)
+
+
+def smoothing_seen(replay: Replay) -> list[dict[str, object]]:
+    """The replay's smoothing states, in the fields ``own_smoothing.expected_checks`` gives."""
+    seen = []
+    for j in range(1, replay.smoothing_checks + 1):
+        state = replay.smoothing_at(j)
+        assert state is not None
+        assert replay.at(replay.search_steps + j).smoothing == state
+        seen.append(
+            {
+                "pass_name": state.pass_name,
+                "anchor": state.anchor,
+                "candidate": state.candidate,
+                "safe": state.safe,
+                "kept": state.kept,
+                "forward_path": state.forward_path,
+                "turning_points": state.turning_points,
+            }
+        )
+    return seen
+
+
+@pytest.fixture
+def own() -> Iterator[str]:
+    yield own_smoothing.register()
+    planner.ALGORITHMS.pop(own_smoothing.NAME, None)
+
+
+@pytest.mark.parametrize("log", [True, False])
+def test_a_plugins_own_smoothing_events_are_what_the_replay_steps_through(
+    own: str, log: bool
+) -> None:
+    events = list(planner.search(OWN_GRID, OWN_S, OWN_G, own))
+    finished = next(e for e in events if isinstance(e, SearchFinished))
+    theirs = next(e for e in events if isinstance(e, SmoothingFinished)).path
+    # the plugin's smoothing is not the paper's, which its options would rebuild
+    assert theirs != planner.smooth_path(OWN_GRID, finished.raw_path)
+    result = planner.plan(OWN_GRID, OWN_S, OWN_G, own, log=log)
+    replay = Replay.from_result(result)
+    assert replay.smoothing_checks == sum(isinstance(e, SegmentChecked) for e in events)
+    assert smoothing_seen(replay) == own_smoothing.expected_checks(events)
+    assert replay.smoothing_at(replay.smoothing_checks + 1) is None
+    done = replay.at(replay.steps)
+    assert done.phase == "done"
+    assert tuple(map(tuple, done.path.tolist())) == theirs
+
+
+def test_a_plugin_without_smoothing_events_gets_none_rebuilt() -> None:
+    # It declares smoothing="paper" but its stream ends at SearchFinished: nothing to show.
+    def plain(grid: GridMap, start: Cell, goal: Cell, **options: object) -> Iterator[Event]:
+        for event in planner.search(grid, start, goal, "astar"):
+            yield event
+            if isinstance(event, SearchFinished):
+                return
+
+    planner.register("plain", plain, params=smoothing_params("paper"))
+    try:
+        result = planner.plan(OWN_GRID, OWN_S, OWN_G, "plain", log=True)
+        replay = Replay.from_result(result)
+        assert replay.smoothing_checks == 0 and replay.smoothing_step is None
+        assert result.path.tolist() == [list(OWN_GRID.cell_center(c)) for c in result.raw_path]
+    finally:
+        planner.ALGORITHMS.pop("plain", None)
+
+
+@pytest.mark.parametrize("smoothing", ["paper", "taut"])
+def test_the_generators_logged_tail_is_the_one_rebuilt_for_the_kernel(smoothing: str) -> None:
+    generator = planner.plan(
+        OWN_GRID, OWN_S, OWN_G, "ia-star", engine="reference", log=True, smoothing=smoothing
+    )
+    kernel = planner.plan(
+        OWN_GRID, OWN_S, OWN_G, "ia-star", engine="kernel", log=True, smoothing=smoothing
+    )
+    assert kernel.log is not None and kernel.log.tail is None
+    assert generator.log is not None and generator.log.tail is not None
+    assert replay_module.rebuilds_post_search(kernel)
+    assert not replay_module.rebuilds_post_search(generator)
+    rebuilt = replay_module.post_search_events(kernel)
+    assert list(generator.log.tail) == rebuilt
+    assert any(isinstance(e, SegmentChecked) for e in rebuilt)

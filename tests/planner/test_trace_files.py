@@ -10,11 +10,13 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import own_smoothing
 import pytest
 
 import planner
 from iastar import plugins
 from planner import trace as tracefile
+from planner.events import SmoothingFinished
 from planner.result import PlanResult
 
 REPO = Path(__file__).resolve().parents[2]
@@ -217,3 +219,35 @@ def test_a_result_with_a_log_is_traced_from_its_log_without_searching_again(
     )
     assert replayed.log is not None and replayed.log.equals(live.log)
     _same_record(replayed, live)
+
+
+@pytest.fixture
+def own() -> Iterator[str]:
+    yield own_smoothing.register()
+    planner.ALGORITHMS.pop(own_smoothing.NAME, None)
+
+
+@pytest.mark.parametrize("source", ["result", "stream"])
+def test_a_plugins_own_smoothing_survives_the_round_trip_into_the_replay(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, own: str, source: str
+) -> None:
+    events = list(planner.search(GRID, S, G, own))
+    live = planner.plan(GRID, S, G, own, log=True)
+
+    def no_search(*args: object, **kwargs: object) -> None:
+        raise AssertionError("save_trace searched again although the result has its log")
+
+    monkeypatch.setattr(tracefile, "search", no_search)
+    saved = live if source == "result" else iter(events)
+    path = planner.save_trace(saved, tmp_path / "t.jsonl.gz", grid=GRID, start=S, goal=G)
+    trace = planner.load_trace(path)
+    assert list(trace.events) == events
+    replay = planner.Replay.from_result(trace.result())
+    expected = own_smoothing.expected_checks(events)
+    assert replay.smoothing_checks == len(expected) > 0
+    for j, want in enumerate(expected, start=1):
+        state = replay.smoothing_at(j)
+        assert state is not None
+        assert {name: getattr(state, name) for name in want} == want
+    theirs = next(e for e in events if isinstance(e, SmoothingFinished)).path
+    assert tuple(map(tuple, replay.at(replay.steps).path.tolist())) == theirs

@@ -1,5 +1,6 @@
 """The viewer with plugins and traces: dropdowns list registered algorithms, a trace replays
-as the live plan did, a plugin that breaks the protocol is refused and the last plan stays."""
+as the live plan did, a plugin that breaks the protocol is refused and the last plan stays,
+and a plugin's own smoothing events are what the viewer steps through."""
 
 from __future__ import annotations
 
@@ -8,11 +9,13 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import own_smoothing
 import pytest
 
 import planner
 from iastar import plugins
-from planner.events import Event, NodeExpanded, SearchStarted
+from planner.events import Event, NodeExpanded, SearchFinished, SearchStarted, SmoothingFinished
+from viewer import planning
 from viewer.errors import SessionError
 from viewer.session import Session
 from viewer.traces import trace_session
@@ -174,3 +177,65 @@ def test_the_dropdowns_offer_registered_algorithms_and_a_plugin_error_is_a_notif
     finally:
         app.stop()
         planner.ALGORITHMS.pop("with-speed", None)
+
+
+@pytest.fixture
+def own() -> Iterator[str]:
+    yield own_smoothing.register()
+    planner.ALGORITHMS.pop(own_smoothing.NAME, None)
+
+
+def _smoothing_frames(session: Session) -> list[dict[str, Any]]:
+    frames = []
+    for t in range(session.timeline_length + 1):
+        frame = session.frame_at(t)
+        if frame.phase == "smoothing":
+            assert frame.segment is not None
+            frames.append(
+                {
+                    "pass_name": frame.smoothing_pass,
+                    "anchor": frame.segment.a,
+                    "candidate": frame.segment.b,
+                    "safe": frame.segment.safe,
+                    "kept": frame.kept,
+                    "forward_path": frame.forward_path,
+                    "turning_points": frame.turning_points,
+                }
+            )
+    return frames
+
+
+def test_the_viewer_shows_a_plugins_own_smoothing_live_and_from_its_trace(
+    tmp_path: Path, own: str
+) -> None:
+    events = list(planner.search(GRID, S, G, own))
+    theirs = next(e for e in events if isinstance(e, SmoothingFinished)).path
+    raw = next(e for e in events if isinstance(e, SearchFinished)).raw_path
+    assert theirs != planner.smooth_path(GRID, raw)  # what its smoothing options would rebuild
+    path = planner.save_trace(iter(events), tmp_path / "own.jsonl", grid=GRID)
+    live = Session(grid=GRID, start=S, goal=G, algorithm=own)
+    replay = trace_session(path)
+    try:
+        for session in (live, replay):
+            session.wait_idle()
+            assert session.result.algorithm == own
+            assert _smoothing_frames(session) == own_smoothing.expected_checks(events)
+            end = session.frame_at(session.timeline_length)
+            assert end.phase == "done"
+            assert tuple(map(tuple, end.path.tolist())) == theirs
+    finally:
+        replay.close()
+        live.close()
+
+
+def test_a_long_plan_with_its_own_smoothing_events_is_replayed_whole_at_once(own: str) -> None:
+    corridor = planner.GridMap(np.zeros((3, planning.EAGER_SMOOTHING_CELLS + 20), dtype=bool))
+    start, goal = (0, 1), (corridor.width - 1, 1)
+    theirs = planner.plan(corridor, start, goal, own, log=True)
+    replay, complete = planning.replay_of(theirs)
+    assert complete and replay.smoothing_checks > 0
+    # a kernel plan's smoothing steps are rebuilt in Python, later
+    kernel = planner.plan(corridor, start, goal, "ia-star", log=True)
+    assert kernel.engine == "kernel"
+    replay, complete = planning.replay_of(kernel)
+    assert not complete and replay.smoothing_checks == 0
