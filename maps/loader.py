@@ -1,19 +1,7 @@
 """``load``, ``open_map``, ``save``, ``loads`` and ``dumps``: one entry point over every format.
 
-The format is chosen from the file's extension (``format=`` overrides it):
-
-======================  ==============  =========================================
-extension               ``format``      module
-======================  ==============  =========================================
-``.txt``                ``text``        :mod:`maps.text`
-``.map``                ``movingai``    :mod:`maps.movingai`
-``.yaml`` / ``.yml``    ``ros`` or      :mod:`maps.ros` (has an ``image`` key) or
-                        ``description`` :mod:`maps.description`
-``.json``               ``description`` :mod:`maps.description`
-``.png`` ``.pgm`` …     ``image``       :mod:`maps.image`
-``.npy``                ``npy``         :mod:`maps.npy`
-``.zip``                ``ros``         :mod:`maps.roszip` (the YAML and its image)
-======================  ==============  =========================================
+The format is chosen from the file's extension by :func:`maps.formats.format_for`
+(the one suffix table; ``format=`` overrides it).
 
 ``loads(data, format=...)`` and ``dumps(map, format=...)`` do the same on
 bytes (uploads, downloads), through the same reader and writer of each
@@ -37,32 +25,10 @@ from typing import Any
 
 from maps import library, ros, roszip
 from maps.errors import MapFormatError
+from maps.formats import FORMATS, YAML_SUFFIXES, format_for, names_image, suffixes_of
 from maps.limits import DEFAULT_MAX_BYTES, check_byte_count, read_bytes, read_text
 from maps.model import LoadedMap
 from planner.grid import GridMap
-
-FORMATS = ("text", "movingai", "ros", "description", "image", "npy")
-"""Every format name ``format=`` accepts."""
-
-_BY_SUFFIX = {
-    ".txt": "text",
-    ".map": "movingai",
-    ".json": "description",
-    ".npy": "npy",
-    ".png": "image",
-    ".pgm": "image",
-    ".ppm": "image",
-    ".pbm": "image",
-    ".bmp": "image",
-    ".gif": "image",
-    ".jpg": "image",
-    ".jpeg": "image",
-    ".tif": "image",
-    ".tiff": "image",
-    ".webp": "image",
-    ".zip": "ros",
-}
-_YAML_SUFFIXES = (".yaml", ".yml")
 
 _MODULES = {
     "text": "maps.text",
@@ -189,7 +155,7 @@ def _from_bytes(
         if not roszip.is_zip(data):
             raise MapFormatError(
                 where,
-                found="a bare ROS YAML" if re.search(rb"(?m)^image\s*:", data) else "no zip",
+                found="a bare ROS YAML" if names_image(data) else "no zip",
                 expected="a .zip holding the ROS map_server YAML and its image",
                 hint="Upload the YAML and its image together as one .zip",
             )
@@ -268,31 +234,10 @@ def _open_library(name: str, *, format: str | None, **options: Any) -> LoadedMap
 def _format_for_read(path: Path, format: str | None, max_bytes: int | None = None) -> str:
     if format is not None:
         return _check_format(format, path)
-    suffix = path.suffix.lower()
-    if suffix in _YAML_SUFFIXES:
-        return _sniff_yaml(path, max_bytes or DEFAULT_MAX_BYTES)
-    if suffix == ".scen":
-        raise MapFormatError(
-            path,
-            found="a Moving AI scenario file",
-            expected="a map file",
-            hint="Use maps.load_scenarios() for .scen files",
-        )
-    if suffix not in _BY_SUFFIX:
-        raise MapFormatError(
-            path,
-            found=f"the extension {suffix or '(none)'!r}",
-            expected="one of " + ", ".join(sorted({*_BY_SUFFIX, *_YAML_SUFFIXES})),
-            hint="Pass format= to read it anyway",
-        )
-    return _BY_SUFFIX[suffix]
-
-
-def _sniff_yaml(path: Path, max_bytes: int) -> str:
-    # A ROS map_server YAML names its image; a geometric description never does. The
-    # chosen reader parses (and size-checks) the file again: YAML files are small.
-    text = read_text(path, max_bytes)
-    return "ros" if re.search(r"(?m)^image\s*:", text) else "description"
+    # A YAML is told by its content; the chosen reader parses (and size-checks) it again:
+    # YAML files are small.
+    yaml = path.suffix.lower() in YAML_SUFFIXES
+    return format_for(path, read_text(path, max_bytes or DEFAULT_MAX_BYTES) if yaml else None)
 
 
 def _check_format(format: str, path: Path | None) -> str:
@@ -306,17 +251,7 @@ def _check_format(format: str, path: Path | None) -> str:
 def _format_for_write(path: Path, format: str | None) -> str:
     if format is not None:
         return _check_format(format, path)
-    suffix = path.suffix.lower()
-    if suffix in _YAML_SUFFIXES:
-        return "ros"  # what most users writing a .yaml want; format="description" otherwise
-    if suffix not in _BY_SUFFIX:
-        raise MapFormatError(
-            path,
-            found=f"the extension {suffix or '(none)'!r}",
-            expected="one of " + ", ".join(sorted({*_BY_SUFFIX, *_YAML_SUFFIXES})),
-            hint="Pass format= to choose the format",
-        )
-    return _BY_SUFFIX[suffix]
+    return format_for(path)  # a .yaml is written as ROS; format="description" otherwise
 
 
 def _prepared(
@@ -361,9 +296,7 @@ def _to_bytes(kind: str, loaded: LoadedMap, extension: str, options: dict[str, A
         return roszip.to_zip(loaded, _safe_stem(loaded.name), **options)
     module = importlib.import_module(_MODULES[kind])
     if kind in _DEFAULT_EXTENSION:
-        known = sorted(s for s, k in _BY_SUFFIX.items() if k == kind)
-        if kind == "description":
-            known = [".json", *_YAML_SUFFIXES]
+        known = sorted(suffixes_of(kind))
         if extension.lower() not in known:
             raise MapFormatError(
                 None, found=f"extension={extension!r}", expected="one of " + ", ".join(known)
@@ -473,7 +406,7 @@ def save(
     kind = _format_for_write(target, format)
     suffix = target.suffix.lower()
     if kind == "ros" and suffix != ".zip":
-        if suffix not in _YAML_SUFFIXES:
+        if suffix not in YAML_SUFFIXES:
             raise ValueError(
                 f"a ROS map is written to a .yaml file (or one .zip); got {target.name!r}."
             )

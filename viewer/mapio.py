@@ -10,7 +10,6 @@ and nothing reads a path named inside an upload (a ROS map comes as one ``.zip``
 
 from __future__ import annotations
 
-import re
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -93,20 +92,6 @@ def open_source(source: str | Path) -> maps.LoadedMap:
     return checked(loaded)
 
 
-UPLOAD_FORMATS: dict[str, str] = {
-    ".txt": "text",
-    ".map": "movingai",
-    ".json": "description",
-    ".npy": "npy",
-    ".zip": "ros",
-    **dict.fromkeys(
-        (".png", ".pgm", ".ppm", ".pbm", ".bmp", ".gif", ".jpg", ".jpeg", ".tif", ".tiff"),
-        "image",
-    ),
-}
-"""The upload's suffix → ``maps.loads`` format (a ``.yaml`` is a ROS map if it names an image,
-which ``maps.loads`` then refuses without its image in a ``.zip``; else a description)."""
-
 DOWNLOAD_FORMATS: dict[str, tuple[str, dict[str, Any]]] = {
     "txt": ("text", {}),
     "map": ("movingai", {}),
@@ -120,7 +105,7 @@ in one ``.zip``)."""
 
 
 def read_upload(filename: str, content: bytes) -> maps.LoadedMap:
-    """An uploaded map file, in the format its name's suffix says.
+    """An uploaded map file, in the format its name's suffix says (``maps.format_for``).
 
     Raises
     ------
@@ -133,16 +118,15 @@ def read_upload(filename: str, content: bytes) -> maps.LoadedMap:
             f"{safe_name!r} is {len(content)} bytes; uploads are limited to "
             f"{MAX_UPLOAD_BYTES} bytes. Upload a smaller map."
         )
-    suffix = Path(safe_name).suffix.lower()
-    if suffix in (".yaml", ".yml"):
-        fmt = "ros" if re.search(rb"(?m)^image\s*:", content) else "description"
-    elif suffix in UPLOAD_FORMATS:
-        fmt = UPLOAD_FORMATS[suffix]
-    else:
+    try:
+        # maps' one suffix table; a ROS YAML then needs its image in a .zip (maps.loads).
+        fmt = maps.format_for(safe_name, content)
+    except maps.MapFormatError:
+        suffix = Path(safe_name).suffix.lower()
         raise MapRejected(
             f"Cannot open {safe_name!r}: its suffix {suffix or '(none)'!r} names no map format; "
-            f"upload one of {', '.join(sorted({*UPLOAD_FORMATS, '.yaml'}))}."
-        )
+            f"upload one of {', '.join(maps.SUFFIXES)}."
+        ) from None
     try:
         loaded = maps.loads(
             content, format=fmt, name=safe_name, max_cells=MAX_MAP_CELLS, max_bytes=MAX_UPLOAD_BYTES
