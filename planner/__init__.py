@@ -73,7 +73,7 @@ from planner.params import ParamInfo, resolve_options
 from planner.plan import ENGINES, plan, search, warm_up
 from planner.query import Query, check_query
 from planner.record import CellRecord, DenseRecord, SearchRecord
-from planner.registry import load_entry_points, register
+from planner.registry import register  # also gives ALGORITHMS its entry-point scan
 from planner.replay import Replay, ReplayState, SmoothingState
 from planner.result import Metrics, PlanResult
 from planner.smoothing import segment_clearance, smooth_path
@@ -137,5 +137,3 @@ __all__ = [
     "warm_up",
     "weight_from_rate",
 ]
-
-load_entry_points()  # last: an entry point's module may call planner.register

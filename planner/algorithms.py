@@ -35,6 +35,7 @@ from planner.events import Event
 from planner.final_path import with_final_path
 from planner.grid import Cell, GridMap
 from planner.heuristics import HEURISTIC_PARAM, Heuristic
+from planner.lazy_table import LazyTable
 from planner.params import ParamInfo
 from planner.search import MAX_EXPANSIONS_PARAM, BestFirstSetup, setup_events
 from planner.smoothing import SmoothingMode, smoothing_params
@@ -347,9 +348,11 @@ def _build_registry() -> dict[str, AlgorithmSpec]:
     return registry
 
 
-ALGORITHMS: dict[str, AlgorithmSpec] = _build_registry()
+ALGORITHMS: LazyTable[str, AlgorithmSpec] = LazyTable(_build_registry())
 """Every registered algorithm by name, in a stable order: the built-in ones (the paper's three
-first), then those ``planner.register`` added, in the order they were registered."""
+first), then those ``planner.register`` added, in the order they were registered (the
+``iastar.algorithms`` entry points' first: :mod:`planner.registry` scans them on the table's
+first use, not at ``import planner``; :mod:`planner.lazy_table`)."""
 
 BUILT_IN: frozenset[str] = frozenset(ALGORITHMS)
 """The names of the algorithms that ship with the package (a plugin may not replace them)."""

@@ -18,13 +18,15 @@ and yield those events unchanged), and a stream that stops at
 
 An installed package registers through the entry-point group
 :data:`ENTRY_POINT_GROUP`: each entry point names a module whose import calls
-``planner.register``. ``import planner`` loads them all; one that fails gives
-a ``RuntimeWarning`` naming it and is skipped.
+``planner.register``. They are all loaded on the first use of
+``planner.ALGORITHMS`` (a lookup, a listing, ``plan``, ``search``, ``register``),
+once per process, not at ``import planner``: scanning the installed distributions
+costs tens of milliseconds (:mod:`planner.lazy_table`). One that fails gives a
+``RuntimeWarning`` naming it, once, and is skipped.
 """
 
 from __future__ import annotations
 
-import importlib.metadata
 import re
 import warnings
 from collections.abc import Callable, Iterable, Iterator, Sequence
@@ -200,8 +202,11 @@ def load_entry_points() -> list[str]:
     """Import every module of the :data:`ENTRY_POINT_GROUP` entry points; return their names.
 
     An entry point that fails to load gives a ``RuntimeWarning`` naming it and is
-    skipped: a broken plugin never breaks ``import planner``.
+    skipped: a broken plugin never breaks ``planner``. ``planner.ALGORITHMS`` calls this
+    once, on its first use; a call of your own scans again.
     """
+    import importlib.metadata  # its import and the scan are paid on first use only
+
     loaded: list[str] = []
     try:
         entry_points = importlib.metadata.entry_points(group=ENTRY_POINT_GROUP)
@@ -225,3 +230,6 @@ def load_entry_points() -> list[str]:
             continue
         loaded.append(entry_point.name)
     return loaded
+
+
+ALGORITHMS.load_on_first_use(load_entry_points)

@@ -21,7 +21,6 @@ import base64
 import binascii
 import dataclasses
 import gzip
-import importlib.metadata
 import json
 import math
 import zlib
@@ -308,6 +307,8 @@ def decode_layer(text: Any, shape: tuple[int, int], name: str) -> npt.NDArray[np
 
 
 def _package_version() -> str:
+    import importlib.metadata  # only a trace writer needs it: kept out of ``import planner``
+
     try:
         return importlib.metadata.version("iastar")
     except importlib.metadata.PackageNotFoundError:

@@ -270,7 +270,7 @@ def _python(root: Path, code: str) -> subprocess.CompletedProcess[str]:
     )
 
 
-def test_an_entry_point_registers_its_algorithm_on_import_planner(tmp_path: Path) -> None:
+def test_an_entry_point_registers_its_algorithm_for_planner(tmp_path: Path) -> None:
     _distribution(
         tmp_path,
         "iastar_demo_plugin",
@@ -304,3 +304,104 @@ def test_a_broken_entry_point_warns_by_name_and_planner_still_imports(tmp_path: 
     assert "'broken'" in done.stderr and "kaputt" in done.stderr
     assert "'missing'" in done.stderr and "no_such_module_here" in done.stderr
     assert "ia-star" in done.stdout
+
+
+def test_import_planner_scans_no_entry_points_and_the_first_listing_scans_once(
+    tmp_path: Path,
+) -> None:
+    _distribution(
+        tmp_path,
+        "iastar_late_plugin",
+        """
+        import planner
+
+        def search(grid, start, goal, **options):
+            yield from planner.search(grid, start, goal, "astar", **options)
+
+        planner.register("late-astar", search)
+        """,
+        "late = iastar_late_plugin",
+    )
+    done = _python(
+        tmp_path,
+        textwrap.dedent(
+            """
+            import importlib.metadata, sys
+            scans = []
+            real = importlib.metadata.entry_points
+            def counting(**kwargs):
+                scans.append(kwargs)
+                return real(**kwargs)
+            importlib.metadata.entry_points = counting
+            import planner
+            print(len(scans), "iastar_late_plugin" in sys.modules)
+            print("late-astar" in planner.ALGORITHMS, len(scans))
+            names = list(planner.ALGORITHMS)
+            print(names[-1], len(scans))
+            """
+        ),
+    )
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["0", "False", "True", "1", "late-astar", "1"]
+
+
+def test_import_planner_survives_an_entry_point_scan_that_would_raise(tmp_path: Path) -> None:
+    code = textwrap.dedent(
+        """
+        import importlib.metadata
+        def refuse(**kwargs):
+            raise RuntimeError("scanned at import")
+        importlib.metadata.entry_points = refuse
+        import planner
+        print("imported")
+        print(sorted(planner.ALGORITHMS)[0])
+        """
+    )
+    done = _python(tmp_path, code)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["imported", "aco"]
+    # the scan ran once, at the listing, and its failure was a warning (not at import)
+    assert done.stderr.count("scanned at import") == 1
+    assert "could not list the iastar.algorithms entry points" in done.stderr
+
+
+def test_threads_that_look_at_once_all_see_a_slow_entry_point_loaded_once(
+    tmp_path: Path,
+) -> None:
+    _distribution(
+        tmp_path,
+        "iastar_slow_plugin",
+        """
+        import time
+        import planner
+
+        time.sleep(0.3)  # the other threads ask meanwhile
+        planner.register("slow-astar", lambda grid, start, goal, **o: planner.search(
+            grid, start, goal, "astar", **o))
+        print("loaded", flush=True)
+        """,
+        "slow = iastar_slow_plugin\nbroken = no_such_module_here",
+    )
+    code = textwrap.dedent(
+        """
+        import threading
+        import planner
+        seen = []
+        threads = [
+            threading.Thread(target=lambda: seen.append("slow-astar" in planner.ALGORITHMS))
+            for _ in range(8)
+        ]
+        for thread in threads:
+            thread.start()
+        for thread in threads:
+            thread.join()
+        for _ in range(3):
+            list(planner.ALGORITHMS)
+        print(seen.count(True), len(seen))
+        """
+    )
+    done = _python(tmp_path, code)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.split() == ["loaded", "8", "8"]
+    # the broken entry point warned exactly once, with eight threads and more lookups
+    assert done.stderr.count("skipped the iastar.algorithms entry point 'broken'") == 1
