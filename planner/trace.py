@@ -21,7 +21,6 @@ import base64
 import binascii
 import dataclasses
 import gzip
-import importlib.metadata
 import json
 import math
 import zlib
@@ -308,6 +307,8 @@ def decode_layer(text: Any, shape: tuple[int, int], name: str) -> npt.NDArray[np
 
 
 def _package_version() -> str:
+    import importlib.metadata  # only a trace writer needs it: kept out of ``import planner``
+
     try:
         return importlib.metadata.version("iastar")
     except importlib.metadata.PackageNotFoundError:
@@ -382,8 +383,8 @@ def _events_of(
 
 def _stream_of_log(result: PlanResult, start: Cell, goal: Cell) -> list[Event] | None:
     """The whole stream of a result with a log: its search events between ``SearchStarted``
-    and ``SearchFinished``, then the tail the result implies; None if the tail is not the
-    result's (a search that ends its stream its own way)."""
+    and ``SearchFinished``, then its tail (the log's own, else rebuilt from the result);
+    None if a rebuilt tail is not the result's (a search that ended its stream its own way)."""
     assert result.log is not None
     tail = post_search_events(result)
     final = tail[-1] if tail else None
