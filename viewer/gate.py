@@ -344,7 +344,7 @@ class Gate:
         alone travels in another stream, and could arrive before it).
         """
         if self.crossing.crossed(client_id, uuid):
-            handle = self.server.gui._gui_input_handle_from_uuid.get(uuid)
+            handle = wire.shared_gui_handle(self.server, uuid)
             if handle is not None and not isinstance(
                 handle, (viser.GuiButtonHandle, viser.GuiUploadButtonHandle)
             ):
@@ -448,7 +448,7 @@ def _shown(value: Any) -> str:
 # -- message shapes, read from viser's own message declarations --------------------------------
 
 
-def _value_message(handle: Any) -> _messages.GuiUpdateMessage:
+def _value_message(handle: ClientInput) -> _messages.GuiUpdateMessage:
     """The message that shows ``handle``'s current value."""
     return _messages.GuiUpdateMessage(handle._impl.uuid, {"value": handle.value})
 

@@ -157,6 +157,14 @@ def close_connection(server: viser.ViserServer, client_id: int, reason: str) -> 
     asyncio.run_coroutine_threadsafe(connection.close(1008, reason[:120]), loop)
 
 
+def shared_gui_handle(server: viser.ViserServer, uuid: str) -> ClientInput | None:
+    """The GUI input handle ``uuid`` names in the GUI every tab shares, or ``None``."""
+    handle = server.gui._gui_input_handle_from_uuid.get(uuid)
+    if handle is None or handle._impl.removed:
+        return None
+    return handle  # type: ignore[return-value]
+
+
 def gui_handle(server: viser.ViserServer, client_id: int, uuid: str) -> ClientInput | None:
     """The GUI input handle ``uuid`` names, in the shared GUI or that client's own, or ``None``."""
     handle = server.gui._gui_input_handle_from_uuid.get(uuid)
