@@ -159,6 +159,12 @@ def _check_params(name: str, params: Sequence[ParamInfo]) -> tuple[ParamInfo, ..
                 f"{error}"
             ) from None
         seen.add(param.name)
+    if "smoothing" in seen and not {"k", "D"} <= seen:
+        # The query resolves the safety distance of any plan that smooths (Eq. 13).
+        raise PluginError(
+            f"{name!r} declares 'smoothing' but not {' and '.join(sorted({'k', 'D'} - seen))}; "
+            'declare the three together: planner.smoothing.smoothing_params("paper").'
+        )
     return declared
 
 

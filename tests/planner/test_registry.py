@@ -132,6 +132,12 @@ def test_undeclared_and_out_of_range_options_are_refused_before_the_search_runs(
             "twice",
         ),
         ("ok", _tiny_search, (planner.ParamInfo("a", 9, "int", maximum=5),), "default"),
+        (
+            "ok",
+            _tiny_search,
+            (planner.ParamInfo("smoothing", "paper", "choice", choices=("off", "paper")),),
+            "declares 'smoothing' but not D and k",
+        ),
     ],
 )
 def test_bad_registrations_are_plugin_errors(
