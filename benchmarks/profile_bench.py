@@ -55,7 +55,11 @@ def group(stack: str) -> str:
     frames = stack.split(";")
     leaf = frames[-1]
     if "kernel_smooth" in stack:
-        return "kernel: smoothing" if "fast.py" in leaf or "kernel.py" in leaf else "planner Python"
+        return (
+            "kernel: smoothing"
+            if "fast.py" in leaf or "planner/kernel/" in leaf
+            else "planner Python"
+        )
     if "_run_best_first" in leaf:
         return "kernel: Theta* search" if "kernel_theta_star" in stack else "kernel: A*/IA* search"
     if "plan (planner/plan.py" in stack:

@@ -11,7 +11,7 @@ IA*            Euclidean (Eq. 8)   ``1 − ln P`` (Eq. 9)   Fig. 7 (no cutting)
 =============  ==================  =====================  ====================
 
 The loop (docs/ARCHITECTURE.md "Search semantics"; the compiled kernel in
-``planner/kernel.py`` does exactly the same, and its tests compare the two
+``planner/kernel/`` does exactly the same, and its tests compare the two
 event for event):
 
 1. Put S in OPEN with ``g = 0`` (§3.5 step 2) and yield ``NodeOpened``.

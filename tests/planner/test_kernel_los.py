@@ -1,8 +1,8 @@
 """The kernel's line of sight and batch-array reuse against independent checks.
 
-- ``kernel.line_of_sight`` (the incremental walk on the padded mask) against the
+- ``planner.kernel.line_of_sight`` (the incremental walk on the padded mask) against the
   reference :func:`planner.line_of_sight.line_of_sight`, on random grids and segments;
-- ``kernel._box_free`` (the summed-area early exit) against a direct count;
+- ``planner.kernel.los.box_free`` (the summed-area early exit) against a direct count;
 - batch queries that reuse the cleaned arrays against fresh-array queries, query after
   query on one map (a cell left dirty by a search would change a later result).
 """
@@ -17,6 +17,7 @@ from hypothesis import strategies as st
 from planner import fast
 from planner import kernel as _k
 from planner.grid import GridMap
+from planner.kernel.los import box_free
 from planner.line_of_sight import line_of_sight as reference_los
 
 
@@ -58,7 +59,7 @@ def test_box_free_counts_the_rectangle(case: tuple) -> None:
     x0, x1 = sorted((a[0], b[0]))
     y0, y1 = sorted((a[1], b[1]))
     expected = not blocked[y0 : y1 + 1, x0 : x1 + 1].any()
-    assert _k._box_free(sat, blocked.shape[1] + 1, a[0], a[1], b[0], b[1]) is expected
+    assert box_free(sat, blocked.shape[1] + 1, a[0], a[1], b[0], b[1]) is expected
     # An empty box means visible: the early exit can never contradict the walk.
     if expected:
         assert reference_los(blocked, a, b)
