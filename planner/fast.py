@@ -39,6 +39,8 @@ from planner.log import EventLog
 from planner.query import check_endpoint, check_max_expansions
 from planner.record import SearchRecord
 from planner.smoothing import resolve_safety_distance
+from planner.theta_star import ALGORITHM as THETA_STAR
+from planner.theta_star import CLEARANCE_PARAM
 
 HEURISTIC_CODES: dict[str, int] = {
     "zero": _k.H_ZERO,
@@ -227,6 +229,7 @@ def _search(
     want_record: bool,
     want_log: bool,
     theta: bool,
+    clearance: float = 0.0,
 ) -> KernelSearch:
     sx, sy = check_endpoint(grid, start, "start")
     gx, gy = check_endpoint(grid, goal, "goal")
@@ -249,6 +252,7 @@ def _search(
         weight=w,
         max_expansions=-1 if limit is None else limit,
         flags=flags,
+        clearance=float(clearance),
     )
     cells = grid.width * grid.height
     if cells >= MAX_KERNEL_CELLS:
@@ -258,7 +262,7 @@ def _search(
         )
     work = _take_work(cells)
     sat = grid.blocked_sat.reshape(-1) if theta else _NO_SAT
-    out = _k.best_first(grid.padded_free, sat, work, w_grid, query)
+    out = _k.best_first(grid.padded_free, sat, grid.blocked, work, w_grid, query)
     _SCRATCH.work = work  # the kernel left it clean
     return KernelSearch(
         status=_STATUS[int(out.status)],
@@ -351,6 +355,7 @@ def kernel_theta_star(
     max_expansions: int | None,
     want_record: bool,
     want_log: bool = False,
+    clearance: float = 0.0,
 ) -> KernelSearch:
     """Theta* (Nash et al., AAAI 2007), compiled: ``planner.theta_star`` with the same result.
 
@@ -360,12 +365,32 @@ def kernel_theta_star(
     holds the any-angle path's vertex cells; consecutive vertices need not be
     neighbours. The log also holds the line-of-sight tests.
 
+    With ``clearance > 0`` (metres) the parent sees the child only if the
+    segment between their centres also keeps more than ``clearance`` from
+    every obstacle centre and every centre of the ring outside the map: the
+    smoothing's safety rule (``planner.kernel.segment_safe``, whose decision
+    is ``SegmentChecker.clearance``'s), as in ``planner.theta_star``.
+
+    Raises
+    ------
+    InvalidParameter
+        Besides :func:`kernel_best_first`'s: ``clearance`` outside its declared
+        bounds (``planner.theta_star.CLEARANCE_PARAM``).
+
     Examples
     --------
     >>> grid = GridMap([[False] * 6] * 4)
     >>> kernel_theta_star(grid, (0, 0), (5, 3), heuristic="euclidean", max_expansions=None,
     ...                   want_record=False).raw_path
     ((0, 0), (5, 3))
+    >>> occupancy = np.zeros((5, 7), dtype=bool)
+    >>> occupancy[2, 3] = True  # one obstacle cell, (3, 2)
+    >>> for clearance in (0.0, 0.8):
+    ...     print(kernel_theta_star(GridMap(occupancy), (0, 0), (6, 4), heuristic="euclidean",
+    ...                             max_expansions=None, want_record=False,
+    ...                             clearance=clearance).raw_path)
+    ((0, 0), (5, 2), (6, 4))
+    ((0, 0), (4, 1), (6, 4))
     """
     return _search(
         grid,
@@ -378,6 +403,7 @@ def kernel_theta_star(
         want_record=want_record,
         want_log=want_log,
         theta=True,
+        clearance=CLEARANCE_PARAM.check(clearance, THETA_STAR),
     )
 
 
@@ -443,7 +469,8 @@ def warm_up() -> float:
 
     Runs, on a tiny map, each path ``plan(..., engine="kernel")`` takes: the
     best-first kernel with a scalar and with a per-node weight array, with
-    and without the record and the log, Theta*, and smoothing; so no timed
+    and without the record and the log, Theta* (with and without clearance),
+    and smoothing; so no timed
     query of the process pays compilation. Every argument has the types real
     calls use, so numba compiles one specialisation per kernel and later
     calls reuse it (``tests/planner/test_kernel_warm_up.py`` checks that no
@@ -474,9 +501,16 @@ def warm_up() -> float:
                     want_record=flags[0],
                     want_log=flags[1],
                 )
-        kernel_theta_star(
-            grid, (0, 0), (2, 2), heuristic="euclidean", max_expansions=None, want_record=True
-        )
+        for clearance in (0.0, 0.8):
+            kernel_theta_star(
+                grid,
+                (0, 0),
+                (2, 2),
+                heuristic="euclidean",
+                max_expansions=None,
+                want_record=True,
+                clearance=clearance,
+            )
         kernel_smooth(grid, ((0, 0), (0, 1), (0, 2), (1, 2), (2, 2)), 1.0, None)
         _k.line_of_sight(grid.blocked, 0, 0, 2, 2)
         _WARM["seconds"] = time.perf_counter() - began

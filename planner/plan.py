@@ -132,8 +132,6 @@ def _kernel_blocker(query: Query, record: bool = True, log: bool = False) -> str
         return "a callable heuristic needs the generator"
     if query.options.get("route", "paper") != "paper" and (record or log):
         return "route repair's record and log (its re-expansions) are built by the generator"
-    if query.options.get("clearance", 0.0) > 0:
-        return "Theta*'s clearance runs on the generator (not compiled yet)"
     return ""
 
 
@@ -341,6 +339,7 @@ def _plan_kernel(query: Query, record: bool, log: bool) -> PlanResult:
             max_expansions=query.max_expansions,
             want_record=record,
             want_log=log,
+            clearance=options["clearance"],
         )
         rate, weight = None, 1.0
     status = outcome.status

@@ -30,10 +30,25 @@ from planner.heuristics import HEURISTIC_CHOICES, Heuristic, resolve_heuristic
 from planner.params import ParamInfo
 from planner.search import best_first_events
 
-__all__ = ["ALGORITHM", "PARAMS", "theta_star_events"]
+__all__ = ["ALGORITHM", "CLEARANCE_PARAM", "PARAMS", "theta_star_events"]
 
 ALGORITHM = "theta-star"
 """The registered name."""
+
+CLEARANCE_PARAM = ParamInfo(
+    name="clearance",
+    default=0.0,
+    kind="float",
+    minimum=0.0,
+    maximum=10.0,
+    step=0.05,
+    unit="m",
+    doc=(
+        "Line of sight also demands this distance from every obstacle centre (and the "
+        "ring outside the map), the smoothing's rule of Eq. 10–13; 0 = plain visibility."
+    ),
+)
+"""Theta*'s ``clearance`` (the compiled engine checks it with this too)."""
 
 PARAMS: tuple[ParamInfo, ...] = (
     ParamInfo(
@@ -46,19 +61,7 @@ PARAMS: tuple[ParamInfo, ...] = (
             "paths no longer than the 8-connected optimum, Manhattan may not."
         ),
     ),
-    ParamInfo(
-        name="clearance",
-        default=0.0,
-        kind="float",
-        minimum=0.0,
-        maximum=10.0,
-        step=0.05,
-        unit="m",
-        doc=(
-            "Line of sight also demands this distance from every obstacle centre (and the "
-            "ring outside the map), the smoothing's rule of Eq. 10–13; 0 = plain visibility."
-        ),
-    ),
+    CLEARANCE_PARAM,
 )
 """Theta*'s options (besides ``max_expansions`` and ``should_stop``)."""
 

@@ -16,6 +16,7 @@ from planner.kernel.heap import lower_key, new_heap, push, sift_down
 from planner.kernel.heuristic import heuristic_m
 from planner.kernel.los import box_free, los_padded
 from planner.kernel.output import search_out, trace_path
+from planner.kernel.segment import segment_safe
 from planner.kernel.types import (
     EV_EXPANDED,
     EV_IMPROVED,
@@ -48,6 +49,7 @@ NAN = np.nan
 def best_first(
     free: np.ndarray,
     sat: np.ndarray,
+    blocked: np.ndarray,
     work: Work,
     weight_grid: np.ndarray,
     q: KernelQuery,
@@ -62,6 +64,9 @@ def best_first(
         The summed-area table of blocked cells (``GridMap.blocked_sat``): lets
         Theta* answer a line of sight whose bounding box holds no blocked
         cell without walking it. Empty: always walk (the answer is the same).
+    blocked : ndarray of bool, shape (H, W)
+        The map's blocked cells (``GridMap.blocked``), read only by Theta*'s
+        clearance test (``KernelQuery.clearance > 0``).
     work : Work
         Per-cell scratch of length ``H*W`` reused across calls: ``state``
         must be all ``S_UNREACHED`` on entry and is left so on return (the
@@ -72,7 +77,7 @@ def best_first(
         The per-node ``w`` (computed once in Python, never here).
     q : KernelQuery
         Start, goal, cell size, heuristic code, ``w``, the expansion limit
-        (-1: none) and the ``F_*`` flags.
+        (-1: none), the ``F_*`` flags and Theta*'s clearance (metres, 0: none).
 
     Returns
     -------
@@ -103,6 +108,7 @@ def best_first(
     gx = q.gx
     gy = q.gy
     max_expansions = q.max_expansions
+    clearance = q.clearance
     # OPEN as an indexed binary heap, one entry per open cell (work.heap_pos: its place).
     heap = new_heap(n, work.heap_pos)
     hf, hg, hs, hn, hpos = heap
@@ -230,6 +236,19 @@ def best_first(
                     # Walked from the child back to p: the same cells and answer (the
                     # test is symmetric), and an obstacle that hides c tends to lie near c.
                     visible = los_padded(free, wp, node_p + off_p[k], px - nx, py - ny)
+                if visible and clearance > 0.0:
+                    # The line of sight with clearance: the segment between the two cells'
+                    # centres also keeps more than `clearance` from every obstacle centre
+                    # (and the ring outside the map), the smoothing's rule.
+                    visible = segment_safe(
+                        blocked,
+                        res,
+                        (px + 0.5) * res,
+                        (py + 0.5) * res,
+                        (nx + 0.5) * res,
+                        (ny + 0.5) * res,
+                        clearance,
+                    )
                 if want_log:
                     seen_by = 1 if visible else 0
                     ne = put_event(ev, ne, EV_LOS, child, p, NAN, NAN, NAN, NAN, seen_by, -1)

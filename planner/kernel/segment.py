@@ -1,8 +1,9 @@
 """The safety rule of a segment (Eq. 10–13), compiled.
 
 :class:`planner.smoothing.SegmentChecker` is the reference. The compiled
-smoothing (:mod:`planner.kernel.smoothing`) and the taut smoothing
-(``planner/taut_kernel.py``) decide with :func:`segment_safe`.
+smoothing (:mod:`planner.kernel.smoothing`), the taut smoothing
+(``planner/taut_kernel.py``) and, with ``clearance > 0``, Theta*'s line of
+sight (:func:`planner.kernel.best_first`) all decide with :func:`segment_safe`.
 """
 
 from __future__ import annotations

@@ -48,9 +48,11 @@ KernelQuery = namedtuple(
         "weight",
         "max_expansions",
         "flags",
+        "clearance",
     ],
 )
-"""One search's inputs: map size, S, G, cell size, heuristic, ``w``, limit (-1: none), flags."""
+"""One search's inputs: map size, S, G, cell size, heuristic, ``w``, limit (-1: none), flags,
+and Theta*'s clearance in metres (0: plain line of sight)."""
 
 Work = namedtuple("Work", ["g", "parent", "state", "entry", "heap_pos"])
 """Per-cell scratch of length H·W, reused across calls (see :func:`planner.kernel.best_first`)."""

@@ -132,12 +132,32 @@ def test_theta_clearance_line_of_sight_keeps_the_distance(query: Query, clearanc
             assert safe
 
 
-def test_theta_clearance_runs_on_the_generator() -> None:
-    grid = GridMap(np.zeros((6, 6), dtype=bool))
-    result = planner.plan(grid, (0, 0), (5, 3), "theta-star", clearance=0.8)
-    assert result.engine == "reference"
-    with pytest.raises(InvalidParameter, match="clearance"):
-        planner.plan(grid, (0, 0), (5, 3), "theta-star", clearance=0.8, engine="kernel")
+@settings(max_examples=60, deadline=None)
+@given(
+    query=queries(max_side=22, max_density=0.35, resolutions=(1.0, 0.5)),
+    clearance=st.sampled_from([0.5, 0.8, 1.0, 1.3, 2.1]),
+    record=st.booleans(),
+)
+def test_theta_clearance_runs_on_the_kernel_with_the_generators_result(
+    query: Query, clearance: float, record: bool
+) -> None:
+    """``auto`` takes the kernel for ``clearance > 0``; its plan is the reference's."""
+    grid, start, goal = query
+    auto = planner.plan(grid, start, goal, "theta-star", clearance=clearance, record=record)
+    reference = planner.plan(
+        grid, start, goal, "theta-star", engine="reference", clearance=clearance, record=record
+    )
+    assert auto.engine == "kernel"
+    assert (auto.status, auto.raw_path) == (reference.status, reference.raw_path)
+    np.testing.assert_array_equal(auto.path, reference.path)
+    assert (auto.metrics.expanded, auto.metrics.generated) == (
+        reference.metrics.expanded,
+        reference.metrics.generated,
+    )
+    assert (auto.min_clearance_m, auto.path_is_safe) == (
+        reference.min_clearance_m,
+        reference.path_is_safe,
+    )
 
 
 @settings(max_examples=60, deadline=None)

@@ -15,6 +15,7 @@ cost under each corner rule (so a bug shared by both engines still fails).
 
 from __future__ import annotations
 
+import math
 import os
 import subprocess
 import sys
@@ -27,10 +28,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from planner.events import Event, NodeImproved, SearchFinished, SearchStatus
+from planner.events import Event, LineOfSightChecked, NodeImproved, SearchFinished, SearchStatus
 from planner.fast import kernel_best_first, kernel_smooth, kernel_theta_star, warm_up
 from planner.grid import Cell, GridMap
 from planner.heuristics import HEURISTICS
+from planner.line_of_sight import line_of_sight
 from planner.log import LOGGED_EVENTS, EventLog
 from planner.obstacle_rate import obstacle_rate, per_node_weights, weight_from_rate
 from planner.record import SearchRecord
@@ -278,6 +280,53 @@ def test_admissible_search_cost_equals_scipy_dijkstra(
 
 
 # -- Theta* -----------------------------------------------------------------------------------
+def check_theta_agreement(
+    grid: GridMap,
+    start: Cell,
+    goal: Cell,
+    heuristic: str = "euclidean",
+    max_expansions: int | None = None,
+    clearance: float = 0.0,
+) -> EventLog:
+    """Run Theta* on both engines and assert they agree in every respect; the kernel's log."""
+    events = list(
+        theta_star_events(
+            grid,
+            start,
+            goal,
+            heuristic=heuristic,
+            max_expansions=max_expansions,
+            clearance=clearance,
+        )
+    )
+    finished = events[-1]
+    assert isinstance(finished, SearchFinished)
+    options: dict[str, Any] = {
+        "heuristic": heuristic,
+        "max_expansions": max_expansions,
+        "clearance": clearance,
+    }
+    found = kernel_theta_star(grid, start, goal, want_record=True, want_log=True, **options)
+    assert_logs_equal(found.log, events)
+    assert (found.status, found.raw_path, found.expanded, found.generated) == (
+        finished.status,
+        finished.raw_path,
+        finished.expanded,
+        finished.generated,
+    )
+    assert found.record is not None
+    assert_records_equal(found.record, SearchRecord.from_events(grid.shape, events))
+    lean = kernel_theta_star(grid, start, goal, want_record=False, **options)
+    assert (lean.status, lean.raw_path, lean.expanded, lean.generated) == (
+        found.status,
+        found.raw_path,
+        found.expanded,
+        found.generated,
+    )
+    assert found.log is not None
+    return found.log
+
+
 @settings(max_examples=200)
 @given(
     query=queries(max_side=24),
@@ -288,30 +337,29 @@ def test_theta_star_kernel_matches_generator_event_for_event(
     query: tuple[GridMap, Cell, Cell], heuristic: str, max_expansions: int | None
 ) -> None:
     """Theta*: the same events, line-of-sight tests included, and the same record and path."""
-    grid, start, goal = query
-    events = list(
-        theta_star_events(grid, start, goal, heuristic=heuristic, max_expansions=max_expansions)
-    )
-    finished = events[-1]
-    assert isinstance(finished, SearchFinished)
-    found = kernel_theta_star(
-        grid,
-        start,
-        goal,
-        heuristic=heuristic,
-        max_expansions=max_expansions,
-        want_record=True,
-        want_log=True,
-    )
-    assert_logs_equal(found.log, events)
-    assert (found.status, found.raw_path, found.expanded, found.generated) == (
-        finished.status,
-        finished.raw_path,
-        finished.expanded,
-        finished.generated,
-    )
-    assert found.record is not None
-    assert_records_equal(found.record, SearchRecord.from_events(grid.shape, events))
+    check_theta_agreement(*query, heuristic, max_expansions)
+
+
+# Clearances in cells: below r = 1/√2, at it, just above, at exactly one cell (a segment
+# one cell from an obstacle centre is then *not* clear: the rule is "> clearance"), between
+# cells, and wide.
+CLEARANCE_CELLS = (0.3, math.sqrt(0.5), 0.71, 0.8, 1.0, 1.3, math.sqrt(2.0), 2.0, 2.6)
+
+
+@settings(max_examples=200)
+@given(
+    query=queries(max_side=24),
+    heuristic=st.sampled_from(["euclidean", "manhattan", "chebyshev", "octile"]),
+    max_expansions=st.one_of(st.none(), st.integers(0, 40)),
+    cells=st.sampled_from(CLEARANCE_CELLS),
+)
+def test_theta_star_clearance_kernel_matches_generator_event_for_event(
+    query: tuple[GridMap, Cell, Cell], heuristic: str, max_expansions: int | None, cells: float
+) -> None:
+    """Theta* with clearance: the same events (each line of sight's answer with the clearance
+    test), record, path and counts, at every resolution (the clearance is in metres)."""
+    grid = query[0]
+    check_theta_agreement(*query, heuristic, max_expansions, cells * grid.resolution)
 
 
 # -- smoothing --------------------------------------------------------------------------------
@@ -472,6 +520,40 @@ def test_fixed_theta_and_smoothing_cases_agree(case: tuple[Any, ...]) -> None:
         )
 
 
+ONE_OBSTACLE = GridMap(np.arange(35).reshape(5, 7) == 2 * 7 + 3)  # 7×5, cell (3, 2) blocked
+FIXED_CLEARANCE = [
+    # One obstacle cell between S and G: the clearance moves the path away from it.
+    (ONE_OBSTACLE, (0, 0), (6, 4), 0.8),
+    (ONE_OBSTACLE, (0, 0), (6, 4), 1.2),
+    # The wall: 1.0 m is exactly one cell, so a segment one cell from a centre is not clear.
+    (WALL_GRID, (0, 0), (5, 4), 0.8),
+    (WALL_GRID, (0, 0), (5, 4), 1.0),
+    (WALL_GRID, (0, 4), (5, 0), 1.5),
+    # Half-metre cells: the clearance is in metres (0.4 m = 0.8 cells).
+    (GridMap(WALL_GRID.occupancy, 0.5), (0, 0), (5, 4), 0.4),
+]
+
+
+@pytest.mark.parametrize(
+    "case", FIXED_CLEARANCE, ids=lambda case: f"{case[1]}->{case[2]}-clearance-{case[3]}"
+)
+def test_fixed_theta_clearance_cases_agree(case: tuple[Any, ...]) -> None:
+    grid, start, goal, clearance = case
+    check_theta_agreement(grid, start, goal, clearance=clearance)
+
+
+def test_clearance_rejections_are_exercised() -> None:
+    """The fixed cases hold lines of sight that are free but not clear, so that branch is
+    compared (a kernel that skipped the clearance test would see them)."""
+    rejected = 0
+    for grid, start, goal, clearance in FIXED_CLEARANCE:
+        log = check_theta_agreement(grid, start, goal, clearance=clearance)
+        for event in log.events():
+            if isinstance(event, LineOfSightChecked) and not event.visible:
+                rejected += line_of_sight(grid.blocked, event.a, event.b)
+    assert rejected > 0
+
+
 def test_improvements_are_exercised() -> None:
     """At least one fixed case yields NodeImproved, so the improved branch is compared."""
     kinds: set[str] = set()
@@ -513,7 +595,7 @@ def test_kernel_bodies_run_as_python_without_jit() -> None:
     ]
     done = subprocess.run(command, cwd=REPO, env=env, capture_output=True, text=True, timeout=240)
     assert done.returncode == 0, done.stdout[-3000:] + done.stderr[-3000:]
-    expected = len(FIXED_CASES) + len(FIXED_ANY_ANGLE) + 1
+    expected = len(FIXED_CASES) + len(FIXED_ANY_ANGLE) + len(FIXED_CLEARANCE) + 1
     assert f"{expected} passed" in done.stdout, done.stdout[-2000:]
 
 

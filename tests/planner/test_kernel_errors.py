@@ -74,3 +74,20 @@ def test_smoothing_checks_k_d_and_path() -> None:
         kernel_smooth(GRID, path, 1.0, 0.5)  # r = 1/√2 ≈ 0.707 at 1 m cells (Eq. 13)
     with pytest.raises(InvalidParameter, match="empty"):
         kernel_smooth(GRID, (), 1.0, None)
+
+
+@pytest.mark.parametrize(
+    ("clearance", "text"),
+    [(-0.1, r"clearance=-0\.1 m for theta-star must be ≥ 0"), (11.0, "clearance=11"), ("1", "1")],
+)
+def test_theta_star_checks_its_clearance(clearance: object, text: str) -> None:
+    with pytest.raises(InvalidParameter, match=text):
+        kernel_theta_star(
+            GRID,
+            (0, 0),
+            (2, 2),
+            heuristic="euclidean",
+            max_expansions=None,
+            want_record=False,
+            clearance=clearance,
+        )

@@ -89,6 +89,8 @@ OPTION_SETS: list[tuple[str, dict[str, Any]]] = [
     ("ia-star", {"max_expansions": 7}),
     ("theta-star", {}),
     ("theta-star", {"heuristic": "octile", "max_expansions": 12}),
+    ("theta-star", {"clearance": 0.8}),
+    ("theta-star", {"clearance": 1.5, "heuristic": "chebyshev", "smoothing": "paper"}),
 ]
 
 

@@ -1,9 +1,10 @@
 """warm_up() compiles every kernel plan() reaches, so no timed query pays numba's compilation.
 
 Checked in a fresh interpreter (this test process may have compiled kernels already):
-after ``warm_up()`` every dispatcher in ``planner.kernel`` has a compiled signature, and
-running ``plan()`` on every kernel path (A*, IA* with smoothing, per-node P, Dijkstra,
-Theta*; record on and off; a 512-wide map so the arrays are real sizes) adds none.
+after ``warm_up()`` every dispatcher ``planner.kernel`` exports has a compiled signature,
+and running ``plan()`` on every kernel path (A*, IA* with smoothing, per-node P, Dijkstra,
+Theta* with and without clearance; record on and off; a 512-wide map so the arrays are
+real sizes) adds none.
 """
 
 from __future__ import annotations
@@ -49,6 +50,7 @@ runs = [
     ("ia-star", {"smoothing": False, "child_rules": False}),
     ("theta-star", {}),
     ("theta-star", {"heuristic": "octile"}),
+    ("theta-star", {"clearance": 0.8}),
 ]
 for algorithm, options in runs:
     for record, log in ((True, True), (True, False), (False, False)):
