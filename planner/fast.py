@@ -470,11 +470,11 @@ def warm_up() -> float:
     Runs, on a tiny map, each path ``plan(..., engine="kernel")`` takes: the
     best-first kernel with a scalar and with a per-node weight array, with
     and without the record and the log, Theta* (with and without clearance),
-    and smoothing; so no timed
-    query of the process pays compilation. Every argument has the types real
-    calls use, so numba compiles one specialisation per kernel and later
-    calls reuse it (``tests/planner/test_kernel_warm_up.py`` checks that no
-    plan adds a signature afterwards). Later calls return at once.
+    and smoothing; so no timed query of the process pays compilation. Every
+    argument has the types real calls use, so numba compiles one
+    specialisation per kernel and later calls reuse it
+    (``tests/planner/test_kernel_warm_up.py`` checks that no plan adds a
+    signature afterwards). Later calls return at once.
 
     Returns
     -------
