@@ -60,7 +60,7 @@ def group(stack: str) -> str:
             if "fast.py" in leaf or "planner/kernel/" in leaf
             else "planner Python"
         )
-    if "_run_best_first" in leaf:
+    if "_search (planner/fast.py" in leaf:  # py-spy names a compiled call by its caller
         return "kernel: Theta* search" if "kernel_theta_star" in stack else "kernel: A*/IA* search"
     if "plan (planner/plan.py" in stack:
         return "planner Python"
