@@ -19,7 +19,8 @@ Where each part of the paper lives:
   :mod:`planner.taut_kernel`) and IA*'s route repair (:mod:`planner.route_repair`);
   :mod:`planner.final_path` runs whichever smoothing a plan asks for;
 - the registry, ``search`` and ``plan``: :mod:`planner.algorithms`, :mod:`planner.plan`;
-- the checked query: :mod:`planner.query`;
+- the checked query: :mod:`planner.query`; stopping a plan from another thread:
+  :mod:`planner.cancel`;
 - what a plan keeps: :mod:`planner.record` (the touched cells), :mod:`planner.log`
   (the ordered events), :mod:`planner.result`; stepping through it:
   :mod:`planner.replay`;
@@ -46,6 +47,7 @@ Processes 2024, 12(5), 855. DOI: 10.3390/pr12050855
 """
 
 from planner.algorithms import ALGORITHMS, AlgorithmSpec
+from planner.cancel import CancelFlag, PlanCancelled
 from planner.errors import (
     CellBlocked,
     GoalBlocked,
@@ -87,6 +89,7 @@ __all__ = [
     "MOVES",
     "SQRT2",
     "AlgorithmSpec",
+    "CancelFlag",
     "Cell",
     "CellBlocked",
     "CellRecord",
@@ -102,6 +105,7 @@ __all__ = [
     "Move",
     "OutOfBounds",
     "ParamInfo",
+    "PlanCancelled",
     "PlanResult",
     "PlannerError",
     "PluginError",

@@ -32,6 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from planner.algorithms import setup_for
+from planner.cancel import CancelFlag, check_cancel
 from planner.clearance import path_safety
 from planner.errors import InvalidParameter
 from planner.events import Event, PlanFinished, SearchFinished, SearchStarted, SearchStatus
@@ -150,6 +151,7 @@ def plan(
     engine: str = "auto",
     record: bool = True,
     log: bool = False,
+    cancel: CancelFlag | None = None,
     **options: Any,
 ) -> PlanResult:
     """Plan a path and return the result with its measures.
@@ -175,6 +177,11 @@ def plan(
         Also keep the ordered :class:`~planner.log.EventLog` of the search in
         ``result.log`` (O(events)), so ``planner.replay.Replay`` can step
         through the plan without searching again.
+    cancel : CancelFlag or None, optional
+        A :class:`planner.cancel.CancelFlag` another thread may set to stop the
+        plan: checked between its stages, between events on the reference
+        engine, and inside the taut smoothing's compiled loops. Unlike
+        ``should_stop`` it keeps the kernel engine available.
     **options
         The algorithm's options, as for :func:`search`.
 
@@ -192,7 +199,10 @@ def plan(
     ------
     InvalidParameter
         ``engine`` is not one of ``ENGINES``, or is ``"kernel"`` for a query
-        the kernel cannot run; and everything :func:`search` raises.
+        the kernel cannot run, or ``cancel`` is not a ``CancelFlag``; and
+        everything :func:`search` raises.
+    PlanCancelled
+        ``cancel`` was set before the plan finished (:mod:`planner.cancel`).
 
     Examples
     --------
@@ -206,17 +216,23 @@ def plan(
             f"engine={engine!r} is not one of {', '.join(ENGINES)}. Pass engine='auto' "
             "(the kernel where possible), 'reference' or 'kernel'."
         )
+    if cancel is not None and not isinstance(cancel, CancelFlag):
+        raise InvalidParameter(
+            f"cancel must be a planner.cancel.CancelFlag or None; got {cancel!r}. "
+            "Pass CancelFlag() and call its set() to stop the plan."
+        )
     query = check_query(grid, start, goal, algorithm, **options)
+    check_cancel(cancel)
     if engine != "reference":
         blocker = _kernel_blocker(query, record, log)
         if not blocker:
-            return _with_safety(query.grid, _plan_kernel(query, record, log))
+            return _with_safety(query.grid, _plan_kernel(query, record, log, cancel))
         if engine == "kernel":
             raise InvalidParameter(
                 f"engine='kernel' cannot run this query: {blocker}. "
                 "Use engine='reference' or engine='auto'."
             )
-    return _with_safety(query.grid, _plan_reference(query, record, log))
+    return _with_safety(query.grid, _plan_reference(query, record, log, cancel))
 
 
 def _with_safety(grid: GridMap, result: PlanResult) -> PlanResult:
@@ -225,7 +241,7 @@ def _with_safety(grid: GridMap, result: PlanResult) -> PlanResult:
     return dataclasses.replace(result, min_clearance_m=clearance, path_is_safe=safe)
 
 
-def _plan_reference(query: Query, record: bool, log: bool) -> PlanResult:
+def _plan_reference(query: Query, record: bool, log: bool, cancel: CancelFlag | None) -> PlanResult:
     return result_from_events(
         query.algorithm,
         query.grid,
@@ -234,6 +250,7 @@ def _plan_reference(query: Query, record: bool, log: bool) -> PlanResult:
         record=record,
         log=log,
         query=query,
+        cancel=cancel,
     )
 
 
@@ -247,20 +264,25 @@ def result_from_events(
     log: bool = False,
     engine: str = "reference",
     query: Query | None = None,
+    cancel: CancelFlag | None = None,
 ) -> PlanResult:
     """Fold a whole event stream into its :class:`PlanResult` (docs/EVENTS.md "What is derived").
 
     ``metrics.time_s`` is the time spent consuming ``events``: the planning time
     when they are a live search, the reading time when they were made already
-    (a trace file's).
+    (a trace file's). A set ``cancel`` raises :class:`~planner.cancel.PlanCancelled`
+    at the next event.
     """
     started: SearchStarted | None = None
     finished: SearchFinished | None = None
     final: PlanFinished | None = None
     kept: list[Event] = []
     keep = kept.append if (record or log) else None
+    stop = cancel.array if cancel is not None else None
     begin = time.perf_counter()
     for event in events:
+        if stop is not None and stop[0]:
+            check_cancel(cancel)
         if keep is not None and isinstance(event, LOGGED_EVENTS):
             keep(event)
         if isinstance(event, SearchStarted):
@@ -294,7 +316,7 @@ def result_from_events(
     )
 
 
-def _plan_kernel(query: Query, record: bool, log: bool) -> PlanResult:
+def _plan_kernel(query: Query, record: bool, log: bool, cancel: CancelFlag | None) -> PlanResult:
     from planner import fast
 
     grid, start, goal, options = query.grid, query.start, query.goal, query.options
@@ -319,6 +341,7 @@ def _plan_kernel(query: Query, record: bool, log: bool) -> PlanResult:
             want_log=log,
         )
         rate, weight = setup.obstacle_rate, setup.reported_weight
+        check_cancel(cancel)
         if options.get("route", "paper") == "repair" and outcome.status is SearchStatus.FOUND:
             from planner.route_repair_kernel import kernel_repair  # with the kernels
 
@@ -343,6 +366,7 @@ def _plan_kernel(query: Query, record: bool, log: bool) -> PlanResult:
             want_log=log,
         )
         rate, weight = None, 1.0
+    check_cancel(cancel)
     status = outcome.status
     raw_path = outcome.raw_path
     if not outcome.raw_path:
@@ -350,7 +374,9 @@ def _plan_kernel(query: Query, record: bool, log: bool) -> PlanResult:
     elif mode == "paper":
         points = _as_points(fast.kernel_smooth(grid, raw_path, options["k"], options["D"]))
     elif mode == "taut":
-        points = _as_points(taut_kernel.kernel_taut(grid, raw_path, options["k"], options["D"]))
+        points = _as_points(
+            taut_kernel.kernel_taut(grid, raw_path, options["k"], options["D"], cancel)
+        )
     else:
         # Bit for bit grid.cell_center of each cell, without a Python loop over long paths.
         points = outcome.centres

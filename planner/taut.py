@@ -29,6 +29,8 @@ Steps
        distance to G. An edge is checked for D-safety only when its entry is
        popped (``SegmentChecked``, pass ``"chain"``); an unsafe one is dropped.
        The first time G is popped the chain is the shortest over D-safe edges.
+       Edges that a blocked cell shadows are never pushed: each expansion asks
+       :mod:`planner.taut_visibility` which candidates may see the node.
     3. *String pulling*: sweep the interior vertices in order; remove one whose
        neighbours see each other D-safely, else slide it toward its projection
        on its neighbours' chord as far as both new segments stay D-safe
@@ -60,6 +62,7 @@ import numpy.typing as npt
 from planner.events import ChainFound, Event, SegmentChecked, TautStarted, VertexRelaxed
 from planner.grid import Cell, GridMap, Point
 from planner.smoothing import SegmentChecker, smooth_path
+from planner.taut_visibility import candidate_index, visible_candidates
 
 CORRIDOR_CELLS = 3
 """Half-width of the corridor in cells (Chebyshev distance to the raw path)."""
@@ -121,8 +124,7 @@ def _corner_points(
     x_lo, x_hi = int(xs.min()) - reach, int(xs.max()) + reach
     y_lo, y_hi = int(ys.min()) - reach, int(ys.max()) + reach
     # Obstacle centres (blocked cells and the outer ring) in the corridor's box grown by D.
-    padded = np.ones((grid.height + 2, grid.width + 2), dtype=np.bool_)
-    padded[1:-1, 1:-1] = grid.blocked
+    padded = grid.padded_blocked
     wx0, wx1 = max(x_lo, -1), min(x_hi, grid.width)
     wy0, wy1 = max(y_lo, -1), min(y_hi, grid.height)
     window = padded[wy0 + 1 : wy1 + 2, wx0 + 1 : wx1 + 2]
@@ -144,18 +146,39 @@ def _corner_points(
     inside = np.zeros(px.shape, dtype=np.bool_)
     inside[on_map] = corridor[cell_y[on_map], cell_x[on_map]]
     px, py, ux, uy = px[inside], py[inside], ux[inside], uy[inside]
-    if px.size == 0:
-        return []
-    # D-safe as points: farther than D from every obstacle centre of the window.
-    nearest = np.full(px.shape, np.inf)
-    for lo in range(0, cx.size, 512):
-        d = np.hypot(px[:, None] - cx[None, lo : lo + 512], py[:, None] - cy[None, lo : lo + 512])
-        nearest = np.minimum(nearest, d.min(axis=1))
-    keep = nearest > D
+    keep = safe_points(grid, px, py, D)
     return [
         ((float(x), float(y)), (float(a), float(b)))
         for x, y, a, b in zip(px[keep], py[keep], ux[keep], uy[keep], strict=True)
     ]
+
+
+def safe_points(
+    grid: GridMap, px: npt.NDArray[np.float64], py: npt.NDArray[np.float64], D: float
+) -> npt.NDArray[np.bool_]:
+    """Which points ``(px[i], py[i])`` (on the map) are farther than D from every obstacle centre.
+
+    A centre within D of a point lies within ``⌈D/res⌉ + 1`` cells of the
+    point's own cell, so only those centres (blocked cells and the ring
+    outside the map) are measured: O(points · (D/res)²), whatever the map.
+    """
+    res = grid.resolution
+    padded = grid.padded_blocked
+    reach = math.ceil(D / res) + 1
+    cell_x = np.floor(px / res).astype(np.int64)
+    cell_y = np.floor(py / res).astype(np.int64)
+    keep = np.ones(px.shape, dtype=np.bool_)
+    for step_y in range(-reach, reach + 1):
+        near_y = cell_y + step_y
+        for step_x in range(-reach, reach + 1):
+            near_x = cell_x + step_x
+            near = (near_x >= -1) & (near_x <= grid.width)
+            near &= (near_y >= -1) & (near_y <= grid.height)
+            near[near] = padded[near_y[near] + 1, near_x[near] + 1]
+            centre_x = (near_x[near] + 0.5) * res
+            centre_y = (near_y[near] + 0.5) * res
+            keep[near] &= np.hypot(px[near] - centre_x, py[near] - centre_y) > D
+    return keep
 
 
 class Candidates(NamedTuple):
@@ -201,7 +224,7 @@ def _candidates(
 
 
 def _shortest_chain(
-    checker: SegmentChecker, found: Candidates, D: float
+    checker: SegmentChecker, blocked: npt.NDArray[np.bool_], found: Candidates, D: float
 ) -> Generator[Event, None, list[int] | None]:
     """Lazy A* over the candidates (0 = S, 1 = G); the chain's indices, or None.
 
@@ -212,10 +235,19 @@ def _shortest_chain(
     candidates that are not corner points are joined only when one is S or G,
     or they are neighbours along the raw path's samples or along the paper
     smoothing's vertices (which keeps the paper's path a chain of the graph).
+
+    An expansion looks only at the candidates that
+    :func:`planner.taut_visibility.visible_candidates` lists (a superset of
+    those with a D-safe edge to the node), pushed by index as before. The
+    others' edges would fail their test when popped and change nothing, and
+    the pushes keep their relative order, so the chain is the same as a scan
+    of every candidate would give (tests/planner/taut_oracle.py is that scan).
     """
     candidates = found.points
     raw_pos, paper_pos = found.raw_pos, found.paper_pos
     pts = np.asarray(candidates, dtype=np.float64)
+    px, py = np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
+    index = candidate_index(px, py, blocked, checker.resolution)
     rad = found.radial
     corner = (rad != 0.0).any(axis=1)
     slack = math.sin(TANGENT_SLACK_RAD)
@@ -225,6 +257,8 @@ def _shortest_chain(
     n = len(candidates)
     closed = np.zeros(n, dtype=np.bool_)
     parent = [-1] * n
+    stamp = np.full(n, -1, dtype=np.int64)
+    seen = np.empty(n, dtype=np.int64)
     # Entries (f, g, seq, node, parent): ties in f prefer larger g, then earlier pushes.
     heap: list[tuple[float, float, int, int, int]] = [(float(to_goal[0]), -0.0, 0, 0, -1)]
     seq = 1
@@ -247,7 +281,10 @@ def _shortest_chain(
                 chain.append(parent[chain[-1]])
             return chain[::-1]
         g = -neg_g
-        open_nodes = np.flatnonzero(~closed)
+        # Only the candidates that may see the node (a superset of its D-safe edges), by index.
+        listed = visible_candidates(node, px, py, checker.resolution, index, stamp, seen)
+        open_nodes = np.sort(seen[:listed])
+        open_nodes = open_nodes[~closed[open_nodes]]
         dx = pts[open_nodes, 0] - pts[node, 0]
         dy = pts[open_nodes, 1] - pts[node, 1]
         steps = np.sqrt(dx * dx + dy * dy)
@@ -366,7 +403,7 @@ def taut_events(
     found = _candidates(grid, raw_path, paper, D)
     candidates = found.points
     yield TautStarted(tuple(candidates), CORRIDOR_CELLS, D)
-    chain = yield from _shortest_chain(checker, found, D)
+    chain = yield from _shortest_chain(checker, grid.blocked, found, D)
     if chain is None:
         yield ChainFound(paper, _length(paper), True)
         return paper

@@ -7,12 +7,18 @@ points as :func:`planner.smoothing.smooth_path`). The kernels here then do
 what the generator does, in the same order:
 
 * ``_chain``: the lazy A* over the candidates, with the same heap key
-  ``(f, −g, seq)``, the same pushes in the same order (open candidates by
-  index, the tangent filter written term for term) and the safety test of the
-  paper's kernel (:func:`planner.kernel.segment_safe`, whose decision equals
-  :class:`planner.smoothing.SegmentChecker`'s);
+  ``(f, −g, seq)``, the same pushes in the same order (the candidates
+  :func:`planner.taut_visibility.visible_candidates` lists, compiled from the
+  same source, by index; the tangent filter written term for term) and the
+  safety test of the paper's kernel (:func:`planner.kernel.segment_safe`,
+  whose decision equals :class:`planner.smoothing.SegmentChecker`'s);
 * ``_relax``: the string pulling, with the same sweeps, bisection and
   acceptance rule.
+
+Both read a :class:`planner.cancel.CancelFlag`'s array every
+:data:`CANCEL_EVERY` heap pops (the chain) or vertices (the pulling) and give
+up when it is set; :func:`kernel_taut` then raises
+:class:`~planner.cancel.PlanCancelled`.
 
 Every length and distance is ``√(dx² + dy²)`` in both engines (never
 ``hypot``, whose last bit differs between libraries), summed left to right, so
@@ -32,14 +38,24 @@ import numpy as np
 from numba import njit
 
 from planner import taut
+from planner.cancel import CANCELLED, CancelFlag, PlanCancelled, check_cancel
 from planner.fast import kernel_smooth
 from planner.grid import Cell, GridMap, Point
 from planner.kernel import segment_safe
+from planner.taut_visibility import CandidateIndex, candidate_index, visible_candidates
 
-__all__ = ["kernel_taut", "warm_up"]
+__all__ = ["CANCEL_EVERY", "kernel_taut", "warm_up"]
+
+CANCEL_EVERY = 256
+"""Heap pops of the chain search (and vertices of the pulling) between two reads of the flag."""
+
+CHAIN_FOUND, CHAIN_NONE, CHAIN_CANCELLED = 0, 1, 2
+"""``_chain``'s outcomes."""
+
+_visible = njit(cache=True, nogil=True)(visible_candidates)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _before(f1: float, g1: float, s1: int, f2: float, g2: float, s2: int) -> bool:
     if f1 != f2:
         return f1 < f2
@@ -48,7 +64,7 @@ def _before(f1: float, g1: float, s1: int, f2: float, g2: float, s2: int) -> boo
     return s1 < s2
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, nogil=True, inline="always")
 def _swap(
     hf: np.ndarray, hg: np.ndarray, hs: np.ndarray, hn: np.ndarray, hv: np.ndarray, i: int, j: int
 ) -> None:
@@ -60,7 +76,7 @@ def _swap(
     hv[i], hv[j] = hv[j], hv[i]
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _chain(
     blocked: np.ndarray,
     res: float,
@@ -72,8 +88,10 @@ def _chain(
     paper_pos: np.ndarray,
     D: float,
     slack: float,
-) -> np.ndarray:
-    """Lazy A* from candidate 0 to candidate 1; the chain's indices (empty: none)."""
+    index: CandidateIndex,
+    cancel: np.ndarray,
+) -> tuple[int, np.ndarray]:
+    """Lazy A* from candidate 0 to candidate 1: (outcome, the chain's indices)."""
     n = px.shape[0]
     corner = np.zeros(n, dtype=np.bool_)
     to_goal = np.empty(n)
@@ -84,6 +102,8 @@ def _chain(
         to_goal[i] = math.sqrt(ex * ex + ey * ey)
     closed = np.zeros(n, dtype=np.bool_)
     parent = np.full(n, -1, dtype=np.int64)
+    stamp = np.full(n, -1, dtype=np.int64)
+    seen = np.empty(n, dtype=np.int64)
     cap = 1024
     hf = np.empty(cap)
     hg = np.empty(cap)
@@ -97,7 +117,11 @@ def _chain(
     hn[0] = 0
     hv[0] = -1
     seq = 1
+    pops = 0
     while size > 0:
+        pops += 1
+        if pops % CANCEL_EVERY == 0 and cancel[0] != 0:
+            return CHAIN_CANCELLED, np.empty(0, dtype=np.int64)
         # Pop the root.
         g_top, node, via = hg[0], hn[0], hv[0]
         size -= 1
@@ -135,9 +159,10 @@ def _chain(
             for j in range(count - 1, -1, -1):
                 out[j] = k
                 k = parent[k]
-            return out
+            return CHAIN_FOUND, out
         g = -g_top
-        for other in range(n):
+        listed = _visible(node, px, py, res, index, stamp, seen)
+        for other in np.sort(seen[:listed]):
             if closed[other]:
                 continue
             dx = px[other] - px[node]
@@ -178,10 +203,10 @@ def _chain(
                     break
                 _swap(hf, hg, hs, hn, hv, i, up)
                 i = up
-    return np.empty(0, dtype=np.int64)
+    return CHAIN_NONE, np.empty(0, dtype=np.int64)
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _length(xs: np.ndarray, ys: np.ndarray, n: int) -> float:
     total = 0.0
     for i in range(n - 1):
@@ -191,7 +216,7 @@ def _length(xs: np.ndarray, ys: np.ndarray, n: int) -> float:
     return total
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _three(ax: float, ay: float, cx: float, cy: float, bx: float, by: float) -> float:
     total = 0.0
     dx = cx - ax
@@ -203,7 +228,7 @@ def _three(ax: float, ay: float, cx: float, cy: float, bx: float, by: float) -> 
     return total
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def _relax(
     blocked: np.ndarray,
     res: float,
@@ -213,15 +238,20 @@ def _relax(
     max_sweeps: int,
     bisection_steps: int,
     tolerance: float,
-) -> tuple[np.ndarray, np.ndarray]:
-    """String pulling, as :func:`planner.taut._relax`; returns the path's x and y."""
+    cancel: np.ndarray,
+) -> tuple[bool, np.ndarray, np.ndarray]:
+    """String pulling, as :func:`planner.taut._relax`: (cancelled, the path's x, its y)."""
     xs = xs_in.copy()
     ys = ys_in.copy()
     n = xs.shape[0]
+    visits = 0
     for _ in range(max_sweeps):
         before = _length(xs, ys, n)
         i = 1
         while i < n - 1:
+            visits += 1
+            if visits % CANCEL_EVERY == 0 and cancel[0] != 0:
+                return True, xs[:0].copy(), ys[:0].copy()
             ax, ay = xs[i - 1], ys[i - 1]
             cx, cy = xs[i], ys[i]
             bx, by = xs[i + 1], ys[i + 1]
@@ -259,46 +289,68 @@ def _relax(
             i += 1
         if before - _length(xs, ys, n) <= tolerance * max(before, 1e-300):
             break
-    return xs[:n].copy(), ys[:n].copy()
+    return False, xs[:n].copy(), ys[:n].copy()
 
 
-def kernel_taut(grid: GridMap, raw_path: tuple[Cell, ...], k: float, D: float) -> tuple[Point, ...]:
+def kernel_taut(
+    grid: GridMap,
+    raw_path: tuple[Cell, ...],
+    k: float,
+    D: float,
+    cancel: CancelFlag | None = None,
+) -> tuple[Point, ...]:
     """The path of :func:`planner.taut.taut_path`, with its search and pulling compiled.
 
     ``D`` must already be checked (``> res/√2``); ``raw_path`` holds at least one cell.
+
+    Raises
+    ------
+    PlanCancelled
+        ``cancel`` was set before or while it ran.
     """
+    flag = cancel.array if cancel is not None else np.zeros(1, dtype=np.uint8)
     paper = kernel_smooth(grid, raw_path, k, D)
     if len(raw_path) == 1:
         return paper
     found = taut._candidates(grid, raw_path, paper, D)
+    check_cancel(cancel)
     pts = np.asarray(found.points, dtype=np.float64)
+    px, py = np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
     rad = found.radial
     blocked = np.ascontiguousarray(grid.blocked)
     res = float(grid.resolution)
-    chain = _chain(
+    index = candidate_index(px, py, blocked, res)
+    outcome, chain = _chain(
         blocked,
         res,
-        np.ascontiguousarray(pts[:, 0]),
-        np.ascontiguousarray(pts[:, 1]),
+        px,
+        py,
         np.ascontiguousarray(rad[:, 0]),
         np.ascontiguousarray(rad[:, 1]),
         found.raw_pos,
         found.paper_pos,
         float(D),
         math.sin(taut.TANGENT_SLACK_RAD),
+        index,
+        flag,
     )
-    if chain.shape[0] == 0:
+    if outcome == CHAIN_CANCELLED:
+        raise PlanCancelled(CANCELLED)
+    if outcome == CHAIN_NONE:
         return paper
-    xs, ys = _relax(
+    cancelled, xs, ys = _relax(
         blocked,
         res,
-        np.ascontiguousarray(pts[chain, 0]),
-        np.ascontiguousarray(pts[chain, 1]),
+        np.ascontiguousarray(px[chain]),
+        np.ascontiguousarray(py[chain]),
         float(D),
         taut.MAX_SWEEPS,
         taut.BISECTION_STEPS,
         taut.RELAX_TOLERANCE,
+        flag,
     )
+    if cancelled:
+        raise PlanCancelled(CANCELLED)
     return tuple((float(x), float(y)) for x, y in zip(xs, ys, strict=True))
 
 

@@ -15,6 +15,7 @@ from typing import Any
 import maps
 import planner
 import planner.params
+from planner.cancel import PlanCancelled
 from planner.errors import PlannerError
 from planner.grid import GridMap
 from planner.replay import Replay
@@ -62,9 +63,9 @@ def run_plan(
 ) -> PlanResult:
     """``planner.plan`` for ``snapshot``; planner errors become ``refusal``.
 
-    Only a search without a compiled kernel polls the token (``should_stop``
-    would turn the kernel off); a kernel's plan is short and simply discarded
-    when a newer request came meanwhile.
+    A search without a compiled kernel polls the token (``should_stop``);
+    every plan also gets the token's ``flag`` (``cancel``), which stops the
+    long compiled parts (the taut smoothing) as soon as a newer request came.
     """
     options = dict(given)
     if token is not None and planner.ALGORITHMS[algorithm].kernel is None:
@@ -77,10 +78,13 @@ def run_plan(
             algorithm,
             engine="auto",
             log=True,
+            cancel=None if token is None else token.flag,
             **options,
         )
     except PlannerError as error:
         raise refusal(str(error)) from None
+    except PlanCancelled:
+        raise Cancelled from None
     if token is not None and token.cancelled:
         raise Cancelled
     return result

@@ -16,6 +16,8 @@ from collections.abc import Callable
 from concurrent.futures import Future
 from typing import Any, TypeVar
 
+from planner.cancel import CancelFlag
+
 log = logging.getLogger(__name__)
 
 T = TypeVar("T")
@@ -26,13 +28,19 @@ class Cancelled(Exception):
 
 
 class Token:
-    """A cancellation flag; calling it answers "should I stop?" (a planner's ``should_stop``)."""
+    """A cancellation flag; calling it answers "should I stop?" (a planner's ``should_stop``).
+
+    ``flag`` is the same request as a :class:`planner.cancel.CancelFlag`, for
+    ``planner.plan(..., cancel=token.flag)``: compiled work reads it too.
+    """
 
     def __init__(self) -> None:
         self._event = threading.Event()
+        self.flag = CancelFlag()
 
     def cancel(self) -> None:
         """Ask the job holding this token to stop."""
+        self.flag.set()
         self._event.set()
 
     @property
