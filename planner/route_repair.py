@@ -29,7 +29,9 @@ the two searches' sums (the honest search space of the whole plan).
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Iterator
+from typing import NamedTuple
 
 import numpy as np
 
@@ -62,8 +64,29 @@ ROUTE_PARAM = ParamInfo(
 )
 
 
-def corridor_crop(grid: GridMap, raw_path: tuple[Cell, ...]) -> tuple[GridMap, int, int]:
-    """The corridor as its own small map, and the offset of its cell (0, 0) in ``grid``."""
+class Corridor(NamedTuple):
+    """The repair corridor as its own small map, placed at ``(x0, y0)`` of the whole map."""
+
+    grid: GridMap
+    """The corridor's bounding box; cells outside the corridor are blocked."""
+    x0: int
+    y0: int
+
+    def local(self, cell: Cell) -> Cell:
+        """``cell`` of the whole map in the corridor's coordinates."""
+        return (cell[0] - self.x0, cell[1] - self.y0)
+
+    def on_map(self, cell: Cell) -> Cell:
+        """``cell`` of the corridor in the whole map's coordinates."""
+        return (cell[0] + self.x0, cell[1] + self.y0)
+
+    def path_on_map(self, path: tuple[Cell, ...]) -> tuple[Cell, ...]:
+        """A path of the corridor in the whole map's coordinates."""
+        return tuple(self.on_map(cell) for cell in path)
+
+
+def corridor_crop(grid: GridMap, raw_path: tuple[Cell, ...]) -> Corridor:
+    """The corridor around ``raw_path`` as its own small map (step 1)."""
     cells = np.asarray(raw_path, dtype=np.int64).reshape(-1, 2)
     r = REPAIR_CORRIDOR_CELLS
     x0 = max(int(cells[:, 0].min()) - r, 0)
@@ -77,11 +100,21 @@ def corridor_crop(grid: GridMap, raw_path: tuple[Cell, ...]) -> tuple[GridMap, i
             xs = np.clip(cells[:, 0] + dx - x0, 0, near.shape[1] - 1)
             near[ys, xs] = True
     blocked = grid.blocked[y0 : y1 + 1, x0 : x1 + 1] | ~near
-    return GridMap(blocked, grid.resolution), x0, y0
+    return Corridor(GridMap(blocked, grid.resolution), x0, y0)
 
 
-def _shift(cell: Cell | None, x0: int, y0: int) -> Cell | None:
-    return None if cell is None else (cell[0] + x0, cell[1] + y0)
+def _on_map(event: Event, corridor: Corridor, expanded_before: int) -> Event:
+    """A re-search event in the whole map's coordinates, its expansion index continued."""
+    shift = corridor.on_map
+    if isinstance(event, NodeImproved):
+        return dataclasses.replace(event, cell=shift(event.cell), parent=shift(event.parent))
+    if isinstance(event, NodeOpened | NodeExpanded):
+        parent = None if event.parent is None else shift(event.parent)
+        moved = dataclasses.replace(event, cell=shift(event.cell), parent=parent)
+        if isinstance(moved, NodeExpanded):
+            moved = dataclasses.replace(moved, index=expanded_before + moved.index)
+        return moved
+    return event
 
 
 def repair_events(
@@ -105,49 +138,24 @@ def repair_events(
     if finished.status is not SearchStatus.FOUND:
         yield finished
         return
-    crop, x0, y0 = corridor_crop(grid, finished.raw_path)
+    corridor = corridor_crop(grid, finished.raw_path)
     yield RouteRepairStarted(finished.raw_path, REPAIR_CORRIDOR_CELLS, finished.expanded)
     unweighted = BestFirstSetup(
         heuristic=setup.heuristic, weight=1.0, corner_cutting=setup.corner_cutting
     )
-    local_start = (start[0] - x0, start[1] - y0)
-    local_goal = (goal[0] - x0, goal[1] - y0)
+    local = corridor.local
     repaired: SearchFinished | None = None
-    for event in setup_events(unweighted, crop, local_start, local_goal, algorithm=algorithm):
-        if isinstance(event, NodeOpened):
-            yield NodeOpened(
-                _shift(event.cell, x0, y0),  # type: ignore[arg-type]
-                event.g,
-                event.h,
-                event.f,
-                _shift(event.parent, x0, y0),
-            )
-        elif isinstance(event, NodeImproved):
-            yield NodeImproved(
-                _shift(event.cell, x0, y0),  # type: ignore[arg-type]
-                event.g,
-                event.h,
-                event.f,
-                _shift(event.parent, x0, y0),  # type: ignore[arg-type]
-                event.old_g,
-            )
-        elif isinstance(event, NodeExpanded):
-            yield NodeExpanded(
-                _shift(event.cell, x0, y0),  # type: ignore[arg-type]
-                event.g,
-                event.h,
-                event.f,
-                _shift(event.parent, x0, y0),
-                finished.expanded + event.index,
-                event.open_size,
-            )
-        elif isinstance(event, SearchFinished):
+    for event in setup_events(
+        unweighted, corridor.grid, local(start), local(goal), algorithm=algorithm
+    ):
+        if isinstance(event, SearchFinished):
             repaired = event
+        elif isinstance(event, NodeOpened | NodeImproved | NodeExpanded):
+            yield _on_map(event, corridor, finished.expanded)
     assert repaired is not None and repaired.status is SearchStatus.FOUND  # the route is inside
-    path = tuple((x + x0, y + y0) for x, y in repaired.raw_path)
     yield SearchFinished(
         SearchStatus.FOUND,
-        path,
+        corridor.path_on_map(repaired.raw_path),
         expanded=finished.expanded + repaired.expanded,
         generated=finished.generated + repaired.generated,
     )

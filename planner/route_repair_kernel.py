@@ -21,19 +21,18 @@ def kernel_repair(
     grid: GridMap, setup: BestFirstSetup, route: tuple[Cell, ...], start: Cell, goal: Cell
 ) -> tuple[tuple[Cell, ...], int, int]:
     """The repaired raw path, and the re-search's expanded and generated counts."""
-    crop, x0, y0 = corridor_crop(grid, route)
+    corridor = corridor_crop(grid, route)
     heuristic = setup.heuristic
     if not isinstance(heuristic, str):
         raise TypeError("the compiled repair needs a built-in heuristic")
     found = kernel_best_first(
-        crop,
-        (start[0] - x0, start[1] - y0),
-        (goal[0] - x0, goal[1] - y0),
+        corridor.grid,
+        corridor.local(start),
+        corridor.local(goal),
         heuristic=heuristic,
         weight=1.0,
         corner_cutting=setup.corner_cutting,
         max_expansions=None,
         want_record=False,
     )
-    path = tuple((x + x0, y + y0) for x, y in found.raw_path)
-    return path, found.expanded, found.generated
+    return corridor.path_on_map(found.raw_path), found.expanded, found.generated

@@ -56,7 +56,7 @@ from __future__ import annotations
 import itertools
 import math
 from collections.abc import Generator, Sequence
-from typing import Any, Literal
+from typing import Any, Literal, TypeVar
 
 import numpy as np
 import numpy.typing as npt
@@ -71,6 +71,8 @@ from planner.events import (
 )
 from planner.grid import Cell, GridMap, Point
 from planner.params import ParamInfo
+
+T = TypeVar("T")
 
 DEFAULT_D_FACTOR = 0.8
 """``D = None`` means ``0.8 × resolution`` (the paper's 0.8 m at 1 m cells, §4)."""
@@ -457,10 +459,14 @@ def smooth_path(
     >>> smooth_path(grid, [(0, 0), (1, 0), (2, 1), (3, 2)])
     ((0.5, 0.5), (3.5, 2.5))
     """
-    events = smoothing_events(grid, raw_path, k=k, D=D)
+    return returned_value(smoothing_events(grid, raw_path, k=k, D=D))
+
+
+def returned_value(events: Generator[Any, None, T]) -> T:
+    """Run ``events`` to its end, dropping what it yields; its return value."""
     while True:
         try:
             next(events)
         except StopIteration as stop:
-            path: tuple[Point, ...] = stop.value
-            return path
+            value: T = stop.value
+            return value

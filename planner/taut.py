@@ -61,7 +61,7 @@ import numpy.typing as npt
 
 from planner.events import ChainFound, Event, SegmentChecked, TautStarted, VertexRelaxed
 from planner.grid import Cell, GridMap, Point
-from planner.smoothing import SegmentChecker, smooth_path
+from planner.smoothing import SegmentChecker, returned_value, smooth_path
 from planner.taut_visibility import candidate_index, visible_candidates
 
 CORRIDOR_CELLS = 3
@@ -372,27 +372,12 @@ def taut_events(
 ) -> Generator[Event, None, tuple[Point, ...]]:
     """Taut smoothing of ``raw_path`` (steps 1–3 of the module docstring), as events.
 
-    Parameters
-    ----------
-    grid : GridMap
-        The map the path was planned on.
-    raw_path : sequence of Cell
-        The grid (or any-angle vertex) path S..G, at least one cell.
-    k : float
-        The paper's candidate step (its smoothing supplies candidates).
-    D : float
-        Safety distance in metres, already checked (> res/√2).
-
-    Yields
-    ------
-    Event
-        ``TautStarted``, ``SegmentChecked`` (``"chain"``), ``ChainFound``,
-        ``SegmentChecked`` (``"relax"``) and ``VertexRelaxed``.
-
-    Returns
-    -------
-    tuple of Point
-        The taut path S..G in metres.
+    ``raw_path`` is the grid (or any-angle vertex) path S..G, at least one
+    cell; ``k`` the paper's candidate step (its smoothing supplies
+    candidates); ``D`` the safety distance in metres, already checked
+    (``> res/√2``). Yields ``TautStarted``, ``SegmentChecked`` (``"chain"``),
+    ``ChainFound``, ``SegmentChecked`` (``"relax"``) and ``VertexRelaxed``;
+    returns the taut path S..G in metres.
     """
     paper = smooth_path(grid, raw_path, k=k, D=D)
     if len(raw_path) == 1:
@@ -415,10 +400,4 @@ def taut_events(
 
 def taut_path(grid: GridMap, raw_path: Sequence[Cell], *, k: float, D: float) -> tuple[Point, ...]:
     """The path of :func:`taut_events`, without the events."""
-    events = taut_events(grid, raw_path, k=k, D=D)
-    while True:
-        try:
-            next(events)
-        except StopIteration as stop:
-            path: tuple[Point, ...] = stop.value
-            return path
+    return returned_value(taut_events(grid, raw_path, k=k, D=D))

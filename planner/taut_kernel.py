@@ -33,6 +33,7 @@ bisection step; the tests would then show it.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 from numba import njit
@@ -41,7 +42,7 @@ from planner import taut
 from planner.cancel import CANCELLED, CancelFlag, PlanCancelled, check_cancel
 from planner.fast import kernel_smooth
 from planner.grid import Cell, GridMap, Point
-from planner.kernel import segment_safe
+from planner.kernel import _trace_path, segment_safe
 from planner.taut_visibility import CandidateIndex, candidate_index, visible_candidates
 
 __all__ = ["CANCEL_EVERY", "kernel_taut", "warm_up"]
@@ -76,30 +77,71 @@ def _swap(
     hv[i], hv[j] = hv[j], hv[i]
 
 
+class ChainGraph(NamedTuple):
+    """The candidates as the chain search reads them (index 0 = S, 1 = G)."""
+
+    px: np.ndarray
+    py: np.ndarray
+    rx: np.ndarray
+    """Unit vector from a corner point's obstacle centre (x); 0 for the other candidates."""
+    ry: np.ndarray
+    corner: np.ndarray
+    """Whether each candidate is a corner point."""
+    raw_pos: np.ndarray
+    paper_pos: np.ndarray
+    to_goal: np.ndarray
+    """``√(dx² + dy²)`` to G: the heuristic."""
+
+
+def chain_graph(found: taut.Candidates) -> ChainGraph:
+    """The chain search's view of ``found`` (contiguous arrays)."""
+    pts = np.asarray(found.points, dtype=np.float64)
+    px, py = np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
+    rx, ry = np.ascontiguousarray(found.radial[:, 0]), np.ascontiguousarray(found.radial[:, 1])
+    ex, ey = px - px[1], py - py[1]
+    to_goal = np.sqrt(ex * ex + ey * ey)
+    corner = (rx != 0.0) | (ry != 0.0)
+    return ChainGraph(px, py, rx, ry, corner, found.raw_pos, found.paper_pos, to_goal)
+
+
+@njit(cache=True, nogil=True)
+def edge_step(graph: ChainGraph, node: int, other: int, slack: float) -> float:
+    """The length of the chain edge node → other, or −1 where the tangent rule leaves it out.
+
+    :func:`planner.taut._shortest_chain`'s filter, term for term.
+    """
+    px, py, rx, ry, corner = graph.px, graph.py, graph.rx, graph.ry, graph.corner
+    raw_pos, paper_pos = graph.raw_pos, graph.paper_pos
+    dx = px[other] - px[node]
+    dy = py[other] - py[node]
+    step = math.sqrt(dx * dx + dy * dy)
+    scale = slack * step
+    ok = abs(dx * rx[other] + dy * ry[other]) <= scale or not corner[other]
+    if corner[node]:
+        ok = ok and abs(dx * rx[node] + dy * ry[node]) <= scale
+    elif node > 1:
+        ok = ok and (
+            corner[other]
+            or other < 2
+            or (raw_pos[node] >= 0 and abs(raw_pos[other] - raw_pos[node]) == 1)
+            or (paper_pos[node] >= 0 and abs(paper_pos[other] - paper_pos[node]) == 1)
+        )
+    return step if ok else -1.0
+
+
 @njit(cache=True, nogil=True)
 def _chain(
     blocked: np.ndarray,
     res: float,
-    px: np.ndarray,
-    py: np.ndarray,
-    rx: np.ndarray,
-    ry: np.ndarray,
-    raw_pos: np.ndarray,
-    paper_pos: np.ndarray,
+    graph: ChainGraph,
     D: float,
     slack: float,
     index: CandidateIndex,
     cancel: np.ndarray,
 ) -> tuple[int, np.ndarray]:
     """Lazy A* from candidate 0 to candidate 1: (outcome, the chain's indices)."""
+    px, py, to_goal = graph.px, graph.py, graph.to_goal
     n = px.shape[0]
-    corner = np.zeros(n, dtype=np.bool_)
-    to_goal = np.empty(n)
-    for i in range(n):
-        corner[i] = rx[i] != 0.0 or ry[i] != 0.0
-        ex = px[i] - px[1]
-        ey = py[i] - py[1]
-        to_goal[i] = math.sqrt(ex * ex + ey * ey)
     closed = np.zeros(n, dtype=np.bool_)
     parent = np.full(n, -1, dtype=np.int64)
     stamp = np.full(n, -1, dtype=np.int64)
@@ -149,37 +191,14 @@ def _chain(
         closed[node] = True
         parent[node] = via
         if node == 1:
-            count = 1
-            k = 1
-            while parent[k] >= 0:
-                k = parent[k]
-                count += 1
-            out = np.empty(count, dtype=np.int64)
-            k = 1
-            for j in range(count - 1, -1, -1):
-                out[j] = k
-                k = parent[k]
-            return CHAIN_FOUND, out
+            return CHAIN_FOUND, _trace_path(parent, 0, 1)
         g = -g_top
         listed = _visible(node, px, py, res, index, stamp, seen)
         for other in np.sort(seen[:listed]):
             if closed[other]:
                 continue
-            dx = px[other] - px[node]
-            dy = py[other] - py[node]
-            step = math.sqrt(dx * dx + dy * dy)
-            scale = slack * step
-            ok = abs(dx * rx[other] + dy * ry[other]) <= scale or not corner[other]
-            if corner[node]:
-                ok = ok and abs(dx * rx[node] + dy * ry[node]) <= scale
-            elif node > 1:
-                ok = ok and (
-                    corner[other]
-                    or other < 2
-                    or (raw_pos[node] >= 0 and abs(raw_pos[other] - raw_pos[node]) == 1)
-                    or (paper_pos[node] >= 0 and abs(paper_pos[other] - paper_pos[node]) == 1)
-                )
-            if not ok:
+            step = edge_step(graph, node, other, slack)
+            if step < 0.0:
                 continue
             new_g = g + step
             if size == cap:
@@ -314,24 +333,16 @@ def kernel_taut(
         return paper
     found = taut._candidates(grid, raw_path, paper, D)
     check_cancel(cancel)
-    pts = np.asarray(found.points, dtype=np.float64)
-    px, py = np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
-    rad = found.radial
+    graph = chain_graph(found)
     blocked = np.ascontiguousarray(grid.blocked)
     res = float(grid.resolution)
-    index = candidate_index(px, py, blocked, res)
     outcome, chain = _chain(
         blocked,
         res,
-        px,
-        py,
-        np.ascontiguousarray(rad[:, 0]),
-        np.ascontiguousarray(rad[:, 1]),
-        found.raw_pos,
-        found.paper_pos,
+        graph,
         float(D),
         math.sin(taut.TANGENT_SLACK_RAD),
-        index,
+        candidate_index(graph.px, graph.py, blocked, res),
         flag,
     )
     if outcome == CHAIN_CANCELLED:
@@ -341,8 +352,8 @@ def kernel_taut(
     cancelled, xs, ys = _relax(
         blocked,
         res,
-        np.ascontiguousarray(px[chain]),
-        np.ascontiguousarray(py[chain]),
+        graph.px[chain],
+        graph.py[chain],
         float(D),
         taut.MAX_SWEEPS,
         taut.BISECTION_STEPS,

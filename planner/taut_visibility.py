@@ -64,37 +64,47 @@ Slopes here are computed to about ``3e-13 × (map side in cells)``; this covers
 maps up to ~10⁵ cells a side with room to spare.
 """
 
-__all__ = ["SHRINK", "SLOPE_SLACK", "CandidateIndex", "candidate_index", "visible_candidates"]
+__all__ = [
+    "SHRINK",
+    "SLOPE_SLACK",
+    "CandidateIndex",
+    "Lines",
+    "candidate_index",
+    "visible_candidates",
+]
+
+
+class Lines(NamedTuple):
+    """One orientation's lines (rows, or columns) of the box, in CSR layout.
+
+    ``cand_ptr[l] : cand_ptr[l + 1]`` are line ``l``'s candidates: the position
+    of each one's cell along the line in ``cand_at`` (ascending, then by index)
+    and its index in ``cand_id``. ``run_ptr`` likewise delimits the line's
+    maximal runs of blocked cells ``[run_lo, run_hi]`` (inclusive map positions,
+    ascending), clipped to the box.
+    """
+
+    cand_ptr: npt.NDArray[np.int64]
+    cand_at: npt.NDArray[np.int64]
+    cand_id: npt.NDArray[np.int64]
+    run_ptr: npt.NDArray[np.int64]
+    run_lo: npt.NDArray[np.int64]
+    run_hi: npt.NDArray[np.int64]
 
 
 class CandidateIndex(NamedTuple):
-    """The candidates and the blocked runs of their bounding box, line by line (CSR layout).
-
-    For rows (``row_*``, line ``y − y0``, positions along it are columns ``x``)
-    and for columns (``col_*``, line ``x − x0``, positions are rows ``y``):
-    ``*_cand_ptr[l] : *_cand_ptr[l + 1]`` are line ``l``'s candidates, with
-    their cell's position in ``*_cand_at`` (ascending, then by index) and
-    their index in ``*_cand_id``; ``*_run_ptr`` likewise delimits the line's
-    maximal runs of blocked cells ``[*_run_lo, *_run_hi]`` (inclusive, map
-    coordinates, ascending), clipped to the box.
-    """
+    """The candidates and the blocked runs of their bounding box, line by line."""
 
     x0: int
+    """Column of the box's first cell."""
     y0: int
+    """Row of the box's first cell."""
     width: int
     height: int
-    row_cand_ptr: npt.NDArray[np.int64]
-    row_cand_at: npt.NDArray[np.int64]
-    row_cand_id: npt.NDArray[np.int64]
-    row_run_ptr: npt.NDArray[np.int64]
-    row_run_lo: npt.NDArray[np.int64]
-    row_run_hi: npt.NDArray[np.int64]
-    col_cand_ptr: npt.NDArray[np.int64]
-    col_cand_at: npt.NDArray[np.int64]
-    col_cand_id: npt.NDArray[np.int64]
-    col_run_ptr: npt.NDArray[np.int64]
-    col_run_lo: npt.NDArray[np.int64]
-    col_run_hi: npt.NDArray[np.int64]
+    rows: Lines
+    """Line ``y − y0``; positions along it are columns ``x``."""
+    cols: Lines
+    """Line ``x − x0``; positions along it are rows ``y``."""
 
 
 def _by_line(
@@ -137,16 +147,9 @@ def candidate_index(
     x0, y0 = int(cx.min()), int(cy.min())
     width, height = int(cx.max()) - x0 + 1, int(cy.max()) - y0 + 1
     box = blocked[y0 : y0 + height, x0 : x0 + width]
-    return CandidateIndex(
-        x0,
-        y0,
-        width,
-        height,
-        *_by_line(cy - y0, cx, height),
-        *_runs(box, x0),
-        *_by_line(cx - x0, cy, width),
-        *_runs(box.T, y0),
-    )
+    rows = Lines(*_by_line(cy - y0, cx, height), *_runs(box, x0))
+    cols = Lines(*_by_line(cx - x0, cy, width), *_runs(box.T, y0))
+    return CandidateIndex(x0, y0, width, height, rows, cols)
 
 
 def visible_candidates(
@@ -180,13 +183,13 @@ def visible_candidates(
         if vertical:
             f0, s0, line0, lines = oy, ox, index.y0, index.height
             at_first, at_last = index.x0, index.x0 + index.width - 1
-            cand_ptr, cand_at, cand_id = index.row_cand_ptr, index.row_cand_at, index.row_cand_id
-            run_ptr, run_lo, run_hi = index.row_run_ptr, index.row_run_lo, index.row_run_hi
+            table = index.rows
         else:
             f0, s0, line0, lines = ox, oy, index.x0, index.width
             at_first, at_last = index.y0, index.y0 + index.height - 1
-            cand_ptr, cand_at, cand_id = index.col_cand_ptr, index.col_cand_at, index.col_cand_id
-            run_ptr, run_lo, run_hi = index.col_run_ptr, index.col_run_lo, index.col_run_hi
+            table = index.cols
+        cand_ptr, cand_at, cand_id = table.cand_ptr, table.cand_at, table.cand_id
+        run_ptr, run_lo, run_hi = table.run_ptr, table.run_lo, table.run_hi
         own = math.floor(f0 / res)
         lo[0] = -1.0 - SLOPE_SLACK
         hi[0] = 1.0 + SLOPE_SLACK

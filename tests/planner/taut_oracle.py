@@ -1,10 +1,12 @@
 """The taut smoothing's searches by brute force, as oracles of the indexed ones.
 
-* :func:`brute_chain`: the chain search of ``planner.taut`` as it was before
-  the visibility index (:mod:`planner.taut_visibility`): the same lazy A* over
-  the same candidates, the same heap key ``(f, −g, seq)`` and the same tangent
-  filter, but the pushes go to *every* open candidate that passes the filter,
-  and the D-safety of each edge is only tested when it is popped.
+* :func:`brute_chain`: the chain search of ``planner.taut`` without the
+  visibility index (:mod:`planner.taut_visibility`), written eagerly: the same
+  A* over the same candidates, heap key ``(f, −g, seq)`` and tangent filter,
+  scanning *every* open candidate at each expansion and pushing, in index
+  order, exactly those whose edge is D-safe. The lazy search pushes more and
+  drops the unsafe entries when popped, which changes nothing else (the kept
+  pushes keep their order), so both give the same chain.
 * :func:`brute_safe_points`: a point's D-safety measured against every
   obstacle centre of the map (and the ring outside it).
 
@@ -23,86 +25,43 @@ from numba import njit
 
 from planner import taut
 from planner.grid import GridMap
-from planner.kernel import segment_safe
+from planner.kernel import _trace_path, segment_safe
+from planner.taut_kernel import ChainGraph, chain_graph, edge_step
 
 
 @njit(cache=True)
 def _brute_chain(
-    blocked: np.ndarray,
-    res: float,
-    px: np.ndarray,
-    py: np.ndarray,
-    rx: np.ndarray,
-    ry: np.ndarray,
-    raw_pos: np.ndarray,
-    paper_pos: np.ndarray,
-    D: float,
-    slack: float,
+    blocked: np.ndarray, res: float, graph: ChainGraph, D: float, slack: float
 ) -> np.ndarray:
+    px, py, to_goal = graph.px, graph.py, graph.to_goal
     n = px.shape[0]
-    corner = np.zeros(n, dtype=np.bool_)
-    to_goal = np.empty(n)
-    for i in range(n):
-        corner[i] = rx[i] != 0.0 or ry[i] != 0.0
-        ex = px[i] - px[1]
-        ey = py[i] - py[1]
-        to_goal[i] = math.sqrt(ex * ex + ey * ey)
     closed = np.zeros(n, dtype=np.bool_)
     parent = np.full(n, -1, dtype=np.int64)
     heap = [(to_goal[0], -0.0, 0, 0, -1)]
     seq = 1
     while len(heap) > 0:
         _, neg_g, _, node, via = heapq.heappop(heap)
-        if closed[node]:
-            continue
-        if via >= 0 and not segment_safe(blocked, res, px[via], py[via], px[node], py[node], D):
-            continue
-        closed[node] = True
-        parent[node] = via
-        if node == 1:
-            chain = [1]
-            while parent[chain[-1]] >= 0:
-                chain.append(parent[chain[-1]])
-            return np.array(chain[::-1], dtype=np.int64)
-        g = -neg_g
-        for other in range(n):
-            if closed[other]:
-                continue
-            dx = px[other] - px[node]
-            dy = py[other] - py[node]
-            step = math.sqrt(dx * dx + dy * dy)
-            scale = slack * step
-            ok = abs(dx * rx[other] + dy * ry[other]) <= scale or not corner[other]
-            if corner[node]:
-                ok = ok and abs(dx * rx[node] + dy * ry[node]) <= scale
-            elif node > 1:
-                ok = ok and (
-                    corner[other]
-                    or other < 2
-                    or (raw_pos[node] >= 0 and abs(raw_pos[other] - raw_pos[node]) == 1)
-                    or (paper_pos[node] >= 0 and abs(paper_pos[other] - paper_pos[node]) == 1)
-                )
-            if ok:
-                new_g = g + step
-                heapq.heappush(heap, (new_g + to_goal[other], -new_g, seq, other, node))
-                seq += 1
+        if not closed[node]:
+            closed[node] = True
+            parent[node] = via
+            if node == 1:
+                return _trace_path(parent, 0, 1)
+            for other in range(n):  # every open candidate; only D-safe edges are pushed
+                step = -1.0 if closed[other] else edge_step(graph, node, other, slack)
+                if step >= 0.0 and segment_safe(
+                    blocked, res, px[node], py[node], px[other], py[other], D
+                ):
+                    new_g = -neg_g + step
+                    heapq.heappush(heap, (new_g + to_goal[other], -new_g, seq, other, node))
+                    seq += 1
     return np.empty(0, dtype=np.int64)
 
 
 def brute_chain(blocked: np.ndarray, res: float, found: taut.Candidates, D: float) -> list[int]:
     """The chain's candidate indices S..G (empty if no D-safe chain), scanning every candidate."""
-    pts = np.asarray(found.points, dtype=np.float64)
+    graph = chain_graph(found)
     chain = _brute_chain(
-        np.ascontiguousarray(blocked),
-        float(res),
-        np.ascontiguousarray(pts[:, 0]),
-        np.ascontiguousarray(pts[:, 1]),
-        np.ascontiguousarray(found.radial[:, 0]),
-        np.ascontiguousarray(found.radial[:, 1]),
-        found.raw_pos,
-        found.paper_pos,
-        float(D),
-        math.sin(taut.TANGENT_SLACK_RAD),
+        np.ascontiguousarray(blocked), float(res), graph, float(D), math.sin(taut.TANGENT_SLACK_RAD)
     )
     return [int(i) for i in chain]
 
