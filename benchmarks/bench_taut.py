@@ -20,8 +20,20 @@ centre, this measures, per map:
 Targets (the means): taut ≤ 1.03×, taut + repair ≤ 1.015×, Theta* (clearance D) +
 taut ≤ 1.01× the optimum; turning angle no higher than the paper smoothing's.
 
+With ``--movingai`` it times the taut smoothing instead, on the middle
+scenario of each map of the Moving AI folder (``iastar.data``; the suite's
+``--limit 1`` choice), on IA*'s raw path with D = 0.8 × res, kernel engine:
+
+* the chain search with the visibility index against the full scan of every
+  candidate (``tests/planner/taut_oracle.py``), checked to give the same chain;
+* the corner points' D-safety measured on each point's neighbourhood against
+  every obstacle centre of the map (the same oracle module), checked equal;
+* the whole taut smoothing (``kernel_taut``) against A* without corner
+  cutting (the suite's baseline), both medians of ``--repeats`` runs.
+
 Run ``python benchmarks/bench_taut.py --help``. The Markdown summary replaces
-the ``## taut smoothing`` section of ``benchmarks/RESULTS.md`` unless
+the ``## taut smoothing`` section of ``benchmarks/RESULTS.md`` (with
+``--movingai``: ``## taut smoothing on Moving AI (time)``) unless
 ``--no-write`` is given.
 """
 
@@ -29,10 +41,13 @@ from __future__ import annotations
 
 import argparse
 import math
+import os
 import re
 import secrets
 import statistics
 import sys
+import time
+from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -42,9 +57,16 @@ sys.path.insert(0, str(REPO))
 sys.path.insert(0, str(REPO / "tests" / "planner"))
 
 from safe_path_oracle import shortest_safe_path  # noqa: E402
+from taut_oracle import brute_chain, brute_safe_points  # noqa: E402
 
+import maps  # noqa: E402
 import planner  # noqa: E402
+from iastar.bench.movingai import spread  # noqa: E402
+from iastar.data import default_movingai_dir  # noqa: E402
+from planner import taut, taut_kernel  # noqa: E402
 from planner.clearance import min_clearance  # noqa: E402
+from planner.fast import kernel_smooth  # noqa: E402
+from planner.taut_visibility import candidate_index  # noqa: E402
 
 D = 0.8
 CONTENDERS: tuple[tuple[str, str, dict[str, object]], ...] = (
@@ -56,6 +78,7 @@ CONTENDERS: tuple[tuple[str, str, dict[str, object]], ...] = (
 )
 TARGETS = {"IA* + taut": 1.03, "IA* + taut + repair": 1.015, "Theta* (clearance D) + taut": 1.01}
 SECTION = "## taut smoothing"
+MOVINGAI_SECTION = "## taut smoothing on Moving AI (time)"
 
 
 def _query(rng: np.random.Generator) -> tuple[planner.GridMap, tuple[int, int], tuple[int, int]]:
@@ -75,13 +98,160 @@ def _query(rng: np.random.Generator) -> tuple[planner.GridMap, tuple[int, int], 
                 return grid, start, goal
 
 
+def _timed(run: Callable[[], object], repeats: int) -> tuple[float, object]:
+    """The median wall time of ``repeats`` calls, and the last call's value."""
+    times, value = [], None
+    for _ in range(repeats):
+        begin = time.perf_counter()
+        value = run()
+        times.append(time.perf_counter() - begin)
+    return statistics.median(times), value
+
+
+def _seconds(value: float) -> str:
+    return f"{value:.3g}" if value < 100 else f"{value:.0f}"
+
+
+def _ratio(value: float) -> str:
+    return f"{value:.1f}×" if value < 10 else f"{value:,.0f}×"
+
+
+def _before_now(before: float, now: float) -> str:
+    return f"{_seconds(before)} → {_seconds(now)} ({_ratio(before / now)})"
+
+
+def _corner_sites(grid: planner.GridMap, found: taut.Candidates) -> tuple[np.ndarray, np.ndarray]:
+    """The corner points the candidates hold (the D-safe ones), as the point check's input."""
+    corner = (found.radial != 0.0).any(axis=1)
+    pts = np.asarray(found.points, dtype=np.float64)[corner]
+    return np.ascontiguousarray(pts[:, 0]), np.ascontiguousarray(pts[:, 1])
+
+
+def _movingai_row(path: Path, repeats: int) -> tuple[str, list[str], dict[str, float]]:
+    grid = maps.load(str(path))
+    scenarios = maps.load_scenarios(str(path.with_name(path.name + ".scen")))
+    scenario = scenarios[spread(len(scenarios), 1)[0]]
+    start, goal = scenario.start, scenario.goal
+    D = 0.8 * grid.resolution
+    a_star, _ = _timed(
+        lambda: planner.plan(grid, start, goal, "astar", record=False, corner_cutting=False),
+        repeats,
+    )
+    raw = planner.plan(grid, start, goal, "ia-star", record=False, smoothing="off").raw_path
+    found = taut._candidates(grid, raw, kernel_smooth(grid, raw, 1.0, D), D)
+    graph = taut_kernel.chain_graph(found)
+    blocked = np.ascontiguousarray(grid.blocked)
+    res = grid.resolution
+    slack = math.sin(taut.TANGENT_SLACK_RAD)
+
+    def indexed() -> list[int]:
+        index = candidate_index(graph.px, graph.py, blocked, res)
+        _, chain = taut_kernel._chain(blocked, res, graph, D, slack, index, np.zeros(1, np.uint8))
+        return [int(i) for i in chain]
+
+    chain_now, chain = _timed(indexed, repeats)
+    chain_before, oracle = _timed(lambda: brute_chain(blocked, res, found, D), 1)
+    px, py = _corner_sites(grid, found)
+    points_now, keep = _timed(lambda: taut.safe_points(grid, px, py, D), repeats)
+    points_before, keep_oracle = _timed(lambda: brute_safe_points(grid, px, py, D), 1)
+    same = chain == oracle and np.array_equal(keep, keep_oracle)
+    whole, _ = _timed(lambda: taut_kernel.kernel_taut(grid, raw, 1.0, D), repeats)
+    name = path.name.removesuffix(".map")
+    row = [
+        name,
+        f"{len(raw):,}",
+        f"{len(found.points):,}",
+        _before_now(chain_before, chain_now),
+        _before_now(points_before, points_now),
+        "yes" if same else "**no**",
+        _seconds(whole),
+        _ratio(whole / a_star),
+    ]
+    print(" | ".join(row), flush=True)
+    return name, row, {"whole": whole, "ratio": whole / a_star, "same": float(same)}
+
+
+def movingai_main(args: argparse.Namespace) -> int:
+    """``--movingai``: the taut smoothing's time on one scenario per Moving AI map."""
+    folder = Path(args.dir) if args.dir else default_movingai_dir()
+    paths = sorted(folder.glob("*.map"))
+    if args.only:
+        paths = [p for p in paths if p.name.removesuffix(".map") in args.only]
+    planner.warm_up()
+    taut_kernel.warm_up()
+    brute_chain(np.zeros((3, 3), dtype=bool), 1.0, _tiny_candidates(), 0.8)  # compile the oracle
+    load = os.getloadavg()[0]
+    rows, figures = [], []
+    for path in paths:
+        _, row, figure = _movingai_row(path, args.repeats)
+        rows.append(row)
+        figures.append(figure)
+    only = f" --only {' '.join(args.only)}" if args.only else ""
+    lines = [
+        MOVINGAI_SECTION,
+        "",
+        f"`python benchmarks/bench_taut.py --movingai --repeats {args.repeats}{only}` "
+        f"(folder `{folder}`; load average {load:.1f} → {os.getloadavg()[0]:.1f}, 1 min).",
+        "",
+        "One scenario per map (the middle one, the suite's `--limit 1`), IA*'s raw path, "
+        "D = 0.8 × res, kernel engine. *Before → now* in seconds: the chain search scanning "
+        "every open candidate at each expansion (`tests/planner/taut_oracle.py`, which "
+        "pushes only the D-safe edges: a little faster than the lazy scan it replaces; one "
+        "run) against the visibility index (median), and the corner points' D-safety "
+        "measured against every obstacle centre of the map against each point's own "
+        "neighbourhood; *same*: both give the same chain and the same points. *Taut now*: "
+        "the whole `kernel_taut` (median), and its ratio to A* without corner cutting on "
+        "the same query (median).",
+        "",
+        "| map | raw path cells | candidates | chain search (s) | corner-point check (s) | "
+        "same | taut now (s) | taut now / A* |",
+        "| --- | ---: | ---: | ---: | ---: | :---: | ---: | ---: |",
+        *("| " + " | ".join(row) + " |" for row in rows),
+        "",
+        f"Median taut now: {_seconds(statistics.median(f['whole'] for f in figures))} s; "
+        f"median ratio to A*: {_ratio(statistics.median(f['ratio'] for f in figures))}; "
+        f"slowest {_seconds(max(f['whole'] for f in figures))} s.",
+        "",
+    ]
+    _write(args, MOVINGAI_SECTION, "\n".join(lines))
+    return 0 if all(f["same"] for f in figures) else 1
+
+
+def _tiny_candidates() -> taut.Candidates:
+    grid = planner.GridMap(np.zeros((3, 3), dtype=bool))
+    raw = ((0, 0), (1, 1), (2, 2))
+    return taut._candidates(grid, raw, kernel_smooth(grid, raw, 1.0, 0.8), 0.8)
+
+
+def _write(args: argparse.Namespace, section: str, text: str) -> None:
+    print(text)
+    if not args.no_write:
+        path = REPO / "benchmarks" / "RESULTS.md"
+        old = path.read_text(encoding="utf-8")
+        pattern = re.compile(rf"^{re.escape(section)}\n.*?(?=^## |\Z)", re.S | re.M)
+        block = text.rstrip("\n") + "\n"
+        if pattern.search(old):  # a blank line before the next section
+            new = pattern.sub(lambda _: block + "\n", old)
+        else:
+            new = old.rstrip() + "\n\n" + block
+        path.write_text(new, encoding="utf-8")
+
+
 def main() -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--maps", type=int, default=12, help="random maps (default 12)")
     parser.add_argument("--seed", type=int, default=None, help="seed (default: a new one)")
     parser.add_argument("--sides", type=int, default=32, help="polygon sides of each disc")
     parser.add_argument("--no-write", action="store_true", help="do not edit RESULTS.md")
+    parser.add_argument(
+        "--movingai", action="store_true", help="time the taut smoothing on Moving AI maps"
+    )
+    parser.add_argument("--dir", default=None, help="--movingai: the folder (default: iastar's)")
+    parser.add_argument("--only", nargs="*", default=None, help="--movingai: these maps only")
+    parser.add_argument("--repeats", type=int, default=3, help="--movingai: timed runs (median)")
     args = parser.parse_args()
+    if args.movingai:
+        return movingai_main(args)
     seed = args.seed if args.seed is not None else secrets.randbits(32)
     print(f"seed {seed}", flush=True)
     rng = np.random.default_rng(seed)
@@ -140,14 +310,7 @@ def main() -> int:
             f"{statistics.median(times[label]):.1f}× | {unsafe[label]} |"
         )
     lines.append("")
-    text = "\n".join(lines)
-    print(text)
-    if not args.no_write:
-        path = REPO / "benchmarks" / "RESULTS.md"
-        old = path.read_text(encoding="utf-8")
-        pattern = re.compile(rf"^{re.escape(SECTION)}\n.*?(?=^## |\Z)", re.S | re.M)
-        new = pattern.sub(text, old) if pattern.search(old) else old.rstrip() + "\n\n" + text
-        path.write_text(new, encoding="utf-8")
+    _write(args, SECTION, "\n".join(lines))
     return 0
 
 

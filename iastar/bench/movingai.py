@@ -52,8 +52,8 @@ TAUT_VARIANTS: tuple[Variant, ...] = (
 """Options beyond the paper: the taut smoothing, then the route repair as well.
 
 The Moving AI suite runs them only when asked (``BenchConfig.taut``, ``--with-taut``):
-on its long paths the taut smoothing costs far more than the search, so they are
-meant for a ``--limit`` sample.
+on its long paths the taut smoothing costs about 20 times the search, so the whole
+folder takes a while; a ``--limit`` sample is the quick look.
 """
 
 LENGTH_BANDS: tuple[tuple[float, float], ...] = (

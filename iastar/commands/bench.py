@@ -116,8 +116,9 @@ def register(subparsers: Any) -> None:
     parser.add_argument(
         "--with-taut", action="store_true",
         help="movingai only: also run 'IA* + taut' and 'IA* + taut + repair' beside the "
-        "paper's IA*. Off by default because the taut smoothing takes about 1-5 s a query "
-        "on 512x512 maps (hours for the whole folder): pair it with --limit N",
+        "paper's IA*. Off by default because the taut smoothing costs about 20x the search "
+        "(0.01-0.5 s a query on 512x512 maps, benchmarks/RESULTS.md): pair it with --limit N "
+        "for a quick look",
     )  # fmt: skip
     plugins.add_argument(parser)
     parser.add_argument("--no-charts", action="store_true", help="do not draw PNG charts")

@@ -18,6 +18,7 @@ MODULES = (
     "planner.improved_astar",
     "planner.algorithms",
     "planner.plan",
+    "planner.cancel",
 )
 
 
