@@ -146,8 +146,10 @@ def _movingai_row(path: Path, repeats: int) -> tuple[str, list[str], dict[str, f
 
     def indexed() -> list[int]:
         index = candidate_index(graph.px, graph.py, blocked, res)
-        _, chain = taut_kernel._chain(blocked, res, graph, D, slack, index, np.zeros(1, np.uint8))
-        return [int(i) for i in chain]
+        outcome, parent = taut_kernel._chain(
+            blocked, res, graph, D, slack, index, np.zeros(1, np.uint8)
+        )
+        return taut.chain_to_goal(parent) if outcome == taut_kernel.CHAIN_FOUND else []
 
     chain_now, chain = _timed(indexed, repeats)
     chain_before, oracle = _timed(lambda: brute_chain(blocked, res, found, D), 1)

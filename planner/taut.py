@@ -276,10 +276,7 @@ def _shortest_chain(
         closed[node] = True
         parent[node] = via
         if node == 1:
-            chain = [1]
-            while parent[chain[-1]] >= 0:
-                chain.append(parent[chain[-1]])
-            return chain[::-1]
+            return chain_to_goal(parent)
         g = -neg_g
         # Only the candidates that may see the node (a superset of its D-safe edges), by index.
         listed = visible_candidates(node, px, py, checker.resolution, index, stamp, seen)
@@ -306,6 +303,14 @@ def _shortest_chain(
             heapq.heappush(heap, (new_g + float(to_goal[other]), -new_g, seq, other, node))
             seq += 1
     return None
+
+
+def chain_to_goal(parent: Sequence[int] | npt.NDArray[np.int64]) -> list[int]:
+    """The candidate indices S..G, along ``parent`` links from G (index 1); −1 ends them."""
+    chain = [1]
+    while parent[chain[-1]] >= 0:
+        chain.append(int(parent[chain[-1]]))
+    return chain[::-1]
 
 
 def _both_safe(

@@ -42,7 +42,7 @@ from planner import taut
 from planner.cancel import CANCELLED, CancelFlag, PlanCancelled, check_cancel
 from planner.fast import kernel_smooth
 from planner.grid import Cell, GridMap, Point
-from planner.kernel import _trace_path, segment_safe
+from planner.kernel import segment_safe
 from planner.taut_visibility import CandidateIndex, candidate_index, visible_candidates
 
 __all__ = ["CANCEL_EVERY", "kernel_taut", "warm_up"]
@@ -139,7 +139,10 @@ def _chain(
     index: CandidateIndex,
     cancel: np.ndarray,
 ) -> tuple[int, np.ndarray]:
-    """Lazy A* from candidate 0 to candidate 1: (outcome, the chain's indices)."""
+    """Lazy A* from candidate 0 to candidate 1: (outcome, each closed candidate's parent).
+
+    When the outcome is ``CHAIN_FOUND``, :func:`planner.taut.chain_to_goal` reads the chain.
+    """
     px, py, to_goal = graph.px, graph.py, graph.to_goal
     n = px.shape[0]
     closed = np.zeros(n, dtype=np.bool_)
@@ -163,7 +166,7 @@ def _chain(
     while size > 0:
         pops += 1
         if pops % CANCEL_EVERY == 0 and cancel[0] != 0:
-            return CHAIN_CANCELLED, np.empty(0, dtype=np.int64)
+            return CHAIN_CANCELLED, parent
         # Pop the root.
         g_top, node, via = hg[0], hn[0], hv[0]
         size -= 1
@@ -191,7 +194,7 @@ def _chain(
         closed[node] = True
         parent[node] = via
         if node == 1:
-            return CHAIN_FOUND, _trace_path(parent, 0, 1)
+            return CHAIN_FOUND, parent
         g = -g_top
         listed = _visible(node, px, py, res, index, stamp, seen)
         for other in np.sort(seen[:listed]):
@@ -222,7 +225,7 @@ def _chain(
                     break
                 _swap(hf, hg, hs, hn, hv, i, up)
                 i = up
-    return CHAIN_NONE, np.empty(0, dtype=np.int64)
+    return CHAIN_NONE, parent
 
 
 @njit(cache=True, nogil=True)
@@ -336,7 +339,7 @@ def kernel_taut(
     graph = chain_graph(found)
     blocked = np.ascontiguousarray(grid.blocked)
     res = float(grid.resolution)
-    outcome, chain = _chain(
+    outcome, parent = _chain(
         blocked,
         res,
         graph,
@@ -349,6 +352,7 @@ def kernel_taut(
         raise PlanCancelled(CANCELLED)
     if outcome == CHAIN_NONE:
         return paper
+    chain = taut.chain_to_goal(parent)
     cancelled, xs, ys = _relax(
         blocked,
         res,

@@ -25,7 +25,7 @@ from numba import njit
 
 from planner import taut
 from planner.grid import GridMap
-from planner.kernel import _trace_path, segment_safe
+from planner.kernel import segment_safe
 from planner.taut_kernel import ChainGraph, chain_graph, edge_step
 
 
@@ -45,7 +45,7 @@ def _brute_chain(
             closed[node] = True
             parent[node] = via
             if node == 1:
-                return _trace_path(parent, 0, 1)
+                return parent
             for other in range(n):  # every open candidate; only D-safe edges are pushed
                 step = -1.0 if closed[other] else edge_step(graph, node, other, slack)
                 if step >= 0.0 and segment_safe(
@@ -54,16 +54,16 @@ def _brute_chain(
                     new_g = -neg_g + step
                     heapq.heappush(heap, (new_g + to_goal[other], -new_g, seq, other, node))
                     seq += 1
-    return np.empty(0, dtype=np.int64)
+    return np.empty(0, dtype=np.int64)  # no D-safe chain
 
 
 def brute_chain(blocked: np.ndarray, res: float, found: taut.Candidates, D: float) -> list[int]:
     """The chain's candidate indices S..G (empty if no D-safe chain), scanning every candidate."""
     graph = chain_graph(found)
-    chain = _brute_chain(
+    parent = _brute_chain(
         np.ascontiguousarray(blocked), float(res), graph, float(D), math.sin(taut.TANGENT_SLACK_RAD)
     )
-    return [int(i) for i in chain]
+    return taut.chain_to_goal(parent) if parent.size else []
 
 
 def brute_safe_points(

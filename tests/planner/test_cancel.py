@@ -76,16 +76,17 @@ def test_the_compiled_chain_search_reads_the_flag_itself() -> None:
     blocked, graph, index = _chain_inputs(_pillars())
     slack = math.sin(taut.TANGENT_SLACK_RAD)
     args = (blocked, 1.0, graph, 0.8, slack, index)
-    outcome, chain = taut_kernel._chain(*args, _set().array)
-    assert outcome == taut_kernel.CHAIN_CANCELLED and chain.size == 0
-    outcome, chain = taut_kernel._chain(*args, CancelFlag().array)
-    assert outcome == taut_kernel.CHAIN_FOUND and chain.size > 2
+    outcome, _ = taut_kernel._chain(*args, _set().array)
+    assert outcome == taut_kernel.CHAIN_CANCELLED
+    outcome, parent = taut_kernel._chain(*args, CancelFlag().array)
+    assert outcome == taut_kernel.CHAIN_FOUND and len(taut.chain_to_goal(parent)) > 2
 
 
 def test_the_compiled_pulling_reads_the_flag_itself() -> None:
     blocked, graph, index = _chain_inputs(_pillars())
     slack = math.sin(taut.TANGENT_SLACK_RAD)
-    _, chain = taut_kernel._chain(blocked, 1.0, graph, 0.8, slack, index, CancelFlag().array)
+    _, parent = taut_kernel._chain(blocked, 1.0, graph, 0.8, slack, index, CancelFlag().array)
+    chain = taut.chain_to_goal(parent)
     # Pull a long zigzag so that the sweeps visit more vertices than CANCEL_EVERY.
     xs = np.repeat(graph.px[chain], 64)
     ys = np.repeat(graph.py[chain], 64)

@@ -102,7 +102,7 @@ def test_indexed_chain_equals_the_brute_force_scan(
     generated = returned_value(taut._shortest_chain(SegmentChecker(grid), grid.blocked, found, D))
     graph = taut_kernel.chain_graph(found)
     blocked = np.ascontiguousarray(grid.blocked)
-    outcome, compiled = taut_kernel._chain(
+    outcome, parent = taut_kernel._chain(
         blocked,
         grid.resolution,
         graph,
@@ -112,8 +112,8 @@ def test_indexed_chain_equals_the_brute_force_scan(
         np.zeros(1, dtype=np.uint8),
     )
     assert (generated or []) == oracle
-    assert compiled.tolist() == oracle
     assert outcome == (taut_kernel.CHAIN_FOUND if oracle else taut_kernel.CHAIN_NONE)
+    assert (taut.chain_to_goal(parent) if oracle else []) == oracle
 
 
 @settings(max_examples=60, deadline=None)
