@@ -44,6 +44,7 @@ from typing import Literal
 import numpy as np
 import numpy.typing as npt
 
+from planner.cancel import CancelFlag, check_cancel
 from planner.errors import InvalidParameter
 from planner.events import (
     AntIteration,
@@ -126,7 +127,9 @@ class ReplayState:
         return int(self.open_cells.shape[0])
 
 
-def post_search_events(result: PlanResult, log: EventLog | None = None) -> list[Event]:
+def post_search_events(
+    result: PlanResult, log: EventLog | None = None, *, cancel: CancelFlag | None = None
+) -> list[Event]:
     """The events the plan yielded after ``SearchFinished`` (smoothing and ``PlanFinished``).
 
     The recorded ones when the log (``log``, else ``result.log``) kept them
@@ -134,6 +137,8 @@ def post_search_events(result: PlanResult, log: EventLog | None = None) -> list[
     plugin's or a trace file's), so a replay shows what the planner did. Otherwise
     (the kernel's log has none, its smoothing ran compiled) they are rebuilt from the
     raw path and the smoothing options (:mod:`planner.final_path`). No search is run.
+    A rebuild checks ``cancel`` between events (a long path's taut smoothing yields
+    hundreds of thousands) and raises :class:`~planner.cancel.PlanCancelled` once it is set.
     """
     log = result.log if log is None else log
     if log is not None and log.tail is not None:
@@ -145,15 +150,20 @@ def post_search_events(result: PlanResult, log: EventLog | None = None) -> list[
     finished = SearchFinished(
         result.status, result.raw_path, result.metrics.expanded, result.metrics.generated
     )
-    return list(
-        final_path_events(
-            query.grid,
-            finished,
-            smoothing=options.get("smoothing", "off"),
-            k=options.get("k", 1.0),
-            D=options.get("D"),
-        )
+    events = final_path_events(
+        query.grid,
+        finished,
+        smoothing=options.get("smoothing", "off"),
+        k=options.get("k", 1.0),
+        D=options.get("D"),
     )
+    if cancel is None:
+        return list(events)
+    rebuilt: list[Event] = []
+    for event in events:
+        check_cancel(cancel)
+        rebuilt.append(event)
+    return rebuilt
 
 
 def rebuilds_post_search(result: PlanResult) -> bool:
@@ -197,16 +207,19 @@ class Replay:
             self.goal = result.raw_path[-1] if result.raw_path else None
 
     @classmethod
-    def from_result(cls, result: PlanResult) -> Replay:
+    def from_result(cls, result: PlanResult, *, cancel: CancelFlag | None = None) -> Replay:
         """The replay of ``result``; runs no search when ``result.log`` exists.
 
         Without a log (``plan(..., log=False)``) the query is searched once more
         on the reference engine to get the events, which needs ``result.query``.
+        ``cancel`` stops the rebuilding of the smoothing steps (:func:`post_search_events`).
 
         Raises
         ------
         InvalidParameter
             The result has neither a log nor its query.
+        PlanCancelled
+            ``cancel`` was set while the smoothing steps were rebuilt.
         """
         log = result.log
         if log is None:
@@ -220,7 +233,7 @@ class Replay:
                 query.grid, query.start, query.goal, query.algorithm, **dict(query.options)
             )
             log = EventLog.from_events(events)
-        return cls(result, log, post_search_events(result, log))
+        return cls(result, log, post_search_events(result, log, cancel=cancel))
 
     # -- the state at t -------------------------------------------------------------------------
     def phase_at(self, t: int) -> Phase:

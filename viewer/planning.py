@@ -117,9 +117,18 @@ def replay_of(result: PlanResult) -> tuple[Replay, bool]:
     return Replay.from_result(result), True
 
 
-def complete_replay(result: PlanResult) -> Replay:
-    """The whole replay of ``result``, smoothing steps included (runs no search with a log)."""
-    return Replay.from_result(result)
+def complete_replay(result: PlanResult, token: Token | None = None) -> Replay:
+    """The whole replay of ``result``, smoothing steps included (runs no search with a log).
+
+    Raises
+    ------
+    Cancelled
+        ``token`` was cancelled while the smoothing steps were rebuilt.
+    """
+    try:
+        return Replay.from_result(result, cancel=None if token is None else token.flag)
+    except PlanCancelled:
+        raise Cancelled from None
 
 
 def recorded(

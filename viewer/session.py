@@ -658,7 +658,7 @@ class Session(SessionState):
             # Python work would only compete with drawing the plans it is about to replace.
             if token.wait(TRACE_DELAY):
                 return
-            replay = planning.complete_replay(plan.replay.result)
+            replay = planning.complete_replay(plan.replay.result, token)  # Cancelled: dropped
             with self._acting():
                 if not token.cancelled and self._plan is plan:
                     self._grow(plan, replay)

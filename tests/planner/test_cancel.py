@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterator
 
 import numpy as np
 import pytest
 
 import planner
-from planner import taut, taut_kernel
+from planner import replay, taut, taut_kernel
 from planner.cancel import CancelFlag, PlanCancelled
 from planner.errors import InvalidParameter
 from planner.fast import kernel_smooth
@@ -109,3 +110,32 @@ def test_kernel_taut_raises_rather_than_returning_a_path() -> None:
 def test_cancel_must_be_a_flag() -> None:
     with pytest.raises(InvalidParameter, match="CancelFlag"):
         planner.plan(_pillars(8), (0, 0), (7, 7), cancel=lambda: True)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("smoothing", ["paper", "taut"])
+def test_rebuilding_a_kernel_plans_smoothing_steps_stops_at_a_set_flag(
+    smoothing: str, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """The replay of a kernel plan rebuilds its smoothing as events, which can be many."""
+    result = planner.plan(
+        _pillars(30), (0, 0), (29, 29), engine="kernel", log=True, smoothing=smoothing
+    )
+    assert result.log is not None and result.log.tail is None  # so the replay rebuilds
+    with pytest.raises(PlanCancelled):
+        replay.Replay.from_result(result, cancel=_set())
+    assert replay.Replay.from_result(result, cancel=CancelFlag()).smoothing_checks > 6
+
+    flag, pulled = CancelFlag(), [0]
+    rebuild = replay.final_path_events
+
+    def set_after_five(*args: object, **kwargs: object) -> Iterator[object]:
+        for event in rebuild(*args, **kwargs):  # type: ignore[arg-type]
+            pulled[0] += 1
+            if pulled[0] == 6:
+                flag.set()  # as the viewer does when a newer job comes
+            yield event
+
+    monkeypatch.setattr(replay, "final_path_events", set_after_five)
+    with pytest.raises(PlanCancelled):
+        replay.post_search_events(result, cancel=flag)
+    assert pulled[0] == 6  # it stopped at the first event after the flag was set

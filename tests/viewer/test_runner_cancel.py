@@ -9,7 +9,7 @@ import maps
 from planner.grid import GridMap
 from viewer.errors import EditRefused
 from viewer.history import Snapshot
-from viewer.planning import run_plan
+from viewer.planning import complete_replay, run_plan
 from viewer.runner import Cancelled, Runner
 
 
@@ -40,5 +40,20 @@ def test_a_cancelled_taut_plan_is_cancelled_not_returned() -> None:
         runner.token("plan")  # a newer request supersedes it
         with pytest.raises(Cancelled):
             run_plan(_snapshot(), "ia-star", given, token, EditRefused)
+    finally:
+        runner.close()
+
+
+def test_a_superseded_trace_job_stops_rebuilding_the_smoothing_steps() -> None:
+    """The trace lane replays a kernel plan's smoothing as events; a newer job stops it."""
+    runner = Runner()
+    try:
+        plan_token = runner.token("plan")
+        result = run_plan(_snapshot(), "ia-star", {"smoothing": "taut"}, plan_token, EditRefused)
+        token = runner.token("trace")
+        assert complete_replay(result, token).smoothing_checks > 0
+        runner.token("trace")  # a newer trace job supersedes it
+        with pytest.raises(Cancelled):
+            complete_replay(result, token)
     finally:
         runner.close()
