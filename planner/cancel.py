@@ -1,9 +1,9 @@
 """Cooperative cancellation of a plan: a flag that compiled kernels can read, and its outcome.
 
 ``plan(..., cancel=flag)`` checks ``flag`` between the stages of a plan (and,
-on the reference engine, between events); the long compiled loops (the taut
-smoothing's chain search and string pulling) read ``flag.array[0]`` every few
-hundred iterations themselves. Setting the flag from any thread makes the plan
+on the reference engine, between events); the long compiled loops (the search,
+every ``planner.kernel.CANCEL_EVERY`` expansions, and the taut smoothing's chain
+search and string pulling) read ``flag.array[0]`` themselves. Setting the flag from any thread makes the plan
 raise :class:`PlanCancelled` soon after, instead of returning a result.
 
 Examples

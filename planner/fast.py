@@ -32,6 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from planner import kernel as _k
+from planner.cancel import CANCELLED, CancelFlag, PlanCancelled
 from planner.errors import InvalidParameter
 from planner.events import SearchStatus
 from planner.grid import Cell, GridMap, Point
@@ -56,6 +57,9 @@ _STATUS = {
     _k.ST_NO_PATH: SearchStatus.NO_PATH,
     _k.ST_STOPPED: SearchStatus.STOPPED,
 }
+
+_NOT_CANCELLED = np.zeros(1, dtype=np.uint8)
+"""The cancel flag of a search nobody can cancel (never set)."""
 
 # A 1×1 stand-in for the per-node weight array when w is one float: the kernel
 # always takes an array, so it compiles once for both cases.
@@ -230,6 +234,7 @@ def _search(
     want_log: bool,
     theta: bool,
     clearance: float = 0.0,
+    cancel: CancelFlag | None = None,
 ) -> KernelSearch:
     sx, sy = check_endpoint(grid, start, "start")
     gx, gy = check_endpoint(grid, goal, "goal")
@@ -253,6 +258,7 @@ def _search(
         max_expansions=-1 if limit is None else limit,
         flags=flags,
         clearance=float(clearance),
+        cancel=_NOT_CANCELLED if cancel is None else cancel.array,
     )
     cells = grid.width * grid.height
     if cells >= MAX_KERNEL_CELLS:
@@ -264,6 +270,8 @@ def _search(
     sat = grid.blocked_sat.reshape(-1) if theta else _NO_SAT
     out = _k.best_first(grid.padded_free, sat, grid.blocked, work, w_grid, query)
     _SCRATCH.work = work  # the kernel left it clean
+    if out.status == _k.ST_CANCELLED:
+        raise PlanCancelled(CANCELLED)
     return KernelSearch(
         status=_STATUS[int(out.status)],
         raw_path=_cells(out.path, grid.width),
@@ -286,6 +294,7 @@ def kernel_best_first(
     max_expansions: int | None,
     want_record: bool,
     want_log: bool = False,
+    cancel: CancelFlag | None = None,
 ) -> KernelSearch:
     """Dijkstra, A* or IA*, compiled: the generator's search, same result.
 
@@ -309,6 +318,8 @@ def kernel_best_first(
         Build the sparse :class:`SearchRecord`.
     want_log : bool, optional
         Build the :class:`EventLog`.
+    cancel : CancelFlag, optional
+        Read every ``planner.kernel.CANCEL_EVERY`` expansions; once set, the search stops.
 
     Returns
     -------
@@ -317,6 +328,8 @@ def kernel_best_first(
 
     Raises
     ------
+    PlanCancelled
+        ``cancel`` was set during the search.
     StartOutOfBounds, GoalOutOfBounds, StartBlocked, GoalBlocked
         A cell is off the map or blocked.
     InvalidParameter
@@ -343,6 +356,7 @@ def kernel_best_first(
         want_record=want_record,
         want_log=want_log,
         theta=False,
+        cancel=cancel,
     )
 
 
@@ -356,6 +370,7 @@ def kernel_theta_star(
     want_record: bool,
     want_log: bool = False,
     clearance: float = 0.0,
+    cancel: CancelFlag | None = None,
 ) -> KernelSearch:
     """Theta* (Nash et al., AAAI 2007), compiled: ``planner.theta_star`` with the same result.
 
@@ -374,8 +389,8 @@ def kernel_theta_star(
     Raises
     ------
     InvalidParameter
-        Besides :func:`kernel_best_first`'s: ``clearance`` outside its declared
-        bounds (``planner.theta_star.CLEARANCE_PARAM``).
+        Besides :func:`kernel_best_first`'s (``PlanCancelled`` included): ``clearance``
+        outside its declared bounds (``planner.theta_star.CLEARANCE_PARAM``).
 
     Examples
     --------
@@ -404,6 +419,7 @@ def kernel_theta_star(
         want_log=want_log,
         theta=True,
         clearance=CLEARANCE_PARAM.check(clearance, THETA_STAR),
+        cancel=cancel,
     )
 
 

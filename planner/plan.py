@@ -343,6 +343,7 @@ def _plan_kernel(query: Query, record: bool, log: bool, cancel: CancelFlag | Non
             max_expansions=query.max_expansions,
             want_record=record,
             want_log=log,
+            cancel=cancel,
         )
         rate, weight = setup.obstacle_rate, setup.reported_weight
         check_cancel(cancel)
@@ -369,6 +370,7 @@ def _plan_kernel(query: Query, record: bool, log: bool, cancel: CancelFlag | Non
             want_record=record,
             want_log=log,
             clearance=options["clearance"],
+            cancel=cancel,
         )
         rate, weight = None, 1.0
     check_cancel(cancel)

@@ -18,6 +18,7 @@ from planner.kernel.los import box_free, los_padded
 from planner.kernel.output import search_out, trace_path
 from planner.kernel.segment import segment_safe
 from planner.kernel.types import (
+    CANCEL_EVERY,
     EV_EXPANDED,
     EV_IMPROVED,
     EV_LOS,
@@ -33,6 +34,7 @@ from planner.kernel.types import (
     S_CLOSED,
     S_OPEN,
     S_UNREACHED,
+    ST_CANCELLED,
     ST_FOUND,
     ST_NO_PATH,
     ST_STOPPED,
@@ -77,7 +79,8 @@ def best_first(
         The per-node ``w`` (computed once in Python, never here).
     q : KernelQuery
         Start, goal, cell size, heuristic code, ``w``, the expansion limit
-        (-1: none), the ``F_*`` flags and Theta*'s clearance (metres, 0: none).
+        (-1: none), the ``F_*`` flags, Theta*'s clearance (metres, 0: none) and the
+        cancel flag (read every ``CANCEL_EVERY`` expansions: ``ST_CANCELLED``).
 
     Returns
     -------
@@ -159,9 +162,13 @@ def best_first(
         ne = put_event(ev, ne, EV_OPENED, start, -1, 0.0, h0, f0, NAN, -1, -1)
 
     status = ST_NO_PATH
+    cancel = q.cancel
     while True:
         if max_expansions >= 0 and expanded >= max_expansions:
             status = ST_STOPPED
+            break
+        if (expanded & (CANCEL_EVERY - 1)) == 0 and cancel[0] != 0:
+            status = ST_CANCELLED  # a newer request wants the core; the scratch is reset below
             break
         if open_count == 0:
             status = ST_NO_PATH

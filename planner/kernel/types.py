@@ -49,10 +49,13 @@ KernelQuery = namedtuple(
         "max_expansions",
         "flags",
         "clearance",
+        "cancel",
     ],
 )
 """One search's inputs: map size, S, G, cell size, heuristic, ``w``, limit (-1: none), flags,
-and Theta*'s clearance in metres (0: plain line of sight)."""
+Theta*'s clearance in metres (0: plain line of sight), and ``cancel``, a one-element
+``uint8`` array (``planner.cancel.CancelFlag.array``) the loop reads every
+:data:`CANCEL_EVERY` expansions."""
 
 Work = namedtuple("Work", ["g", "parent", "state", "entry", "heap_pos"])
 """Per-cell scratch of length H·W, reused across calls (see :func:`planner.kernel.best_first`)."""
@@ -98,6 +101,10 @@ H_OCTILE = 4
 ST_FOUND = 0
 ST_NO_PATH = 1
 ST_STOPPED = 2
+ST_CANCELLED = 3
+
+CANCEL_EVERY = 1024
+"""Expansions between two reads of ``KernelQuery.cancel`` (a power of two: a mask test)."""
 
 # Per-cell states: planner.record's values.
 S_UNREACHED = UNREACHED

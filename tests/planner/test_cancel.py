@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import threading
 from collections.abc import Iterator
 
 import numpy as np
@@ -12,7 +13,7 @@ import planner
 from planner import replay, taut, taut_kernel
 from planner.cancel import CancelFlag, PlanCancelled
 from planner.errors import InvalidParameter
-from planner.fast import kernel_smooth
+from planner.fast import kernel_best_first, kernel_smooth, kernel_theta_star
 from planner.grid import GridMap
 from planner.taut_visibility import candidate_index
 
@@ -139,3 +140,36 @@ def test_rebuilding_a_kernel_plans_smoothing_steps_stops_at_a_set_flag(
     with pytest.raises(PlanCancelled):
         replay.post_search_events(result, cancel=flag)
     assert pulled[0] == 6  # it stopped at the first event after the flag was set
+
+
+@pytest.mark.parametrize("algorithm", ["astar", "ia-star", "theta-star", "dijkstra"])
+def test_the_compiled_search_reads_the_flag_itself(algorithm: str) -> None:
+    """Set before the call, the search stops at its first read; its scratch stays clean."""
+    grid = _pillars(40)
+    search = kernel_theta_star if algorithm == "theta-star" else kernel_best_first
+    options: dict[str, object] = {"heuristic": "euclidean", "max_expansions": None}
+    if search is kernel_best_first:
+        options.update(weight=1.0, corner_cutting=False)
+    with pytest.raises(PlanCancelled):
+        search(grid, (0, 0), (39, 39), want_record=True, cancel=_set(), **options)  # type: ignore[operator]
+    # The scratch the cancelled search used is reused: the next plan must equal a fresh one's.
+    after = planner.plan(grid, (0, 0), (39, 39), algorithm, engine="kernel")
+    reference = planner.plan(grid, (0, 0), (39, 39), algorithm, engine="reference")
+    assert after.raw_path == reference.raw_path and after.record.equals(reference.record)
+
+
+def test_a_flag_set_mid_search_stops_it_within_one_read() -> None:
+    """Set from another thread while a long search runs: it ends as cancelled, not found."""
+    side = 1500
+    grid = GridMap(np.zeros((side, side), dtype=bool))
+    flag = CancelFlag()
+    timer = threading.Timer(0.05, flag.set)
+    timer.start()
+    try:  # Dijkstra from a corner expands every cell of 2.25 M: far longer than 50 ms
+        with pytest.raises(PlanCancelled):
+            kernel_best_first(
+                grid, (0, 0), (side - 1, side - 1), heuristic="zero", weight=1.0,
+                corner_cutting=False, max_expansions=None, want_record=False, cancel=flag,
+            )  # fmt: skip
+    finally:
+        timer.cancel()
