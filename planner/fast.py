@@ -32,6 +32,7 @@ import numpy as np
 import numpy.typing as npt
 
 from planner import kernel as _k
+from planner.clearance import min_clearance
 from planner.errors import InvalidParameter
 from planner.events import SearchStatus
 from planner.grid import Cell, GridMap, Point
@@ -470,9 +471,10 @@ def warm_up() -> float:
     Runs, on a tiny map, each path ``plan(..., engine="kernel")`` takes: the
     best-first kernel with a scalar and with a per-node weight array, with
     and without the record and the log, Theta* (with and without clearance),
-    and smoothing; so no timed query of the process pays compilation. Every
-    argument has the types real calls use, so numba compiles one
-    specialisation per kernel and later calls reuse it
+    smoothing, and the final path's clearance (:mod:`planner.clearance`); so
+    no timed query of the process pays compilation. Every argument has the
+    types real calls use, so numba compiles one specialisation per kernel and
+    later calls reuse it
     (``tests/planner/test_kernel_warm_up.py`` checks that no plan adds a
     signature afterwards). Later calls return at once.
 
@@ -513,6 +515,7 @@ def warm_up() -> float:
             )
         kernel_smooth(grid, ((0, 0), (0, 1), (0, 2), (1, 2), (2, 2)), 1.0, None)
         _k.line_of_sight(grid.blocked, 0, 0, 2, 2)
+        min_clearance(grid, ((0.5, 0.5), (2.5, 2.5)))  # every plan's min_clearance_m
         _WARM["seconds"] = time.perf_counter() - began
         return _WARM["seconds"]
 

@@ -19,6 +19,7 @@ module             holds
 ``los``            Theta*'s line of sight and its summed-area shortcut
 ``segment``        ``segment_safe``, the safety rule of a segment (Eq. 10–13)
 ``smoothing``      the bidirectional smoothing (§3.4)
+``clearance``      ``polyline_clearance``, a path's distance to the obstacle centres
 ``event_buffer``   the event log's arrays while a search runs
 ``output``         the path, record and log a search returns
 ``loop``           ``best_first``, the best-first loop itself
@@ -79,6 +80,7 @@ Grids", AAAI 2007.
 
 from __future__ import annotations
 
+from planner.kernel.clearance import polyline_clearance
 from planner.kernel.heuristic import heuristic_m
 from planner.kernel.loop import best_first
 from planner.kernel.los import line_of_sight
@@ -137,6 +139,7 @@ __all__ = [
     "best_first",
     "heuristic_m",
     "line_of_sight",
+    "polyline_clearance",
     "segment_safe",
     "smooth",
 ]

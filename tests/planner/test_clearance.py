@@ -2,7 +2,9 @@
 
 The oracle for the clearance is brute force: every blocked cell centre and every
 centre of the ring just outside the map, measured against every segment of the
-path with the smoothing's distance expression.
+path with the smoothing's distance expression (one point is the segment from it
+to itself). The compiled scan evaluates the same expression on the same
+segments, so the two agree bit for bit.
 """
 
 from __future__ import annotations
@@ -34,7 +36,7 @@ def brute_clearance(grid: GridMap, path: np.ndarray) -> float:
     cy = (rows - 1 + 0.5) * grid.resolution
     points = np.asarray(path, dtype=float).reshape(-1, 2)
     if len(points) == 1:
-        return float(np.hypot(cx - points[0, 0], cy - points[0, 1]).min())
+        points = np.concatenate([points, points])
     return min(
         float(point_segment_distances(cx, cy, tuple(a), tuple(b)).min())
         for a, b in itertools.pairwise(points)
@@ -54,7 +56,68 @@ def test_min_clearance_equals_brute_force(query: Query, n_points: int, seed: int
     path = rng.random((n_points, 2)) * size
     got = min_clearance(grid, path)
     assert got is not None
-    assert got == pytest.approx(brute_clearance(grid, path), abs=1e-9)
+    assert got == brute_clearance(grid, path)
+
+
+@st.composite
+def polylines(draw: st.DrawFn, grid: GridMap) -> np.ndarray:
+    """1..8 points: anywhere, on cell centres or corners, on (or a hair outside) the border,
+    or a repeat of the previous point (a zero-length segment)."""
+    width, height = grid.width * grid.resolution, grid.height * grid.resolution
+    points: list[tuple[float, float]] = []
+    for _ in range(draw(st.integers(1, 8))):
+        kind = draw(st.sampled_from(["any", "centre", "corner", "border", "repeat"]))
+        u = draw(st.floats(0.0, 1.0))
+        v = draw(st.floats(0.0, 1.0))
+        if kind == "repeat" and points:
+            points.append(points[-1])
+        elif kind in ("centre", "corner"):
+            half = 0.5 if kind == "centre" else 0.0
+            points.append(
+                (
+                    (math.floor(u * grid.width) + half) * grid.resolution,
+                    (math.floor(v * grid.height) + half) * grid.resolution,
+                )
+            )
+        elif kind == "border":
+            hair = draw(st.sampled_from([0.0, 1e-9, -1e-9]))
+            side = draw(st.integers(0, 3))
+            along = (u * width, v * height)
+            points.append(
+                [
+                    (-hair, along[1]),
+                    (width + hair, along[1]),
+                    (along[0], -hair),
+                    (along[0], height + hair),
+                ][side]
+            )
+        else:
+            points.append((u * width, v * height))
+    return np.array(points, dtype=np.float64)
+
+
+@settings(max_examples=300, deadline=None)
+@given(
+    query=queries(max_side=40, max_density=0.5, resolutions=(1.0, 0.5, 2.0, 0.3, 0.05)),
+    inflate=st.booleans(),
+    data=st.data(),
+)
+def test_compiled_clearance_is_the_brute_force_minimum_bit_for_bit(
+    query: Query, inflate: bool, data: st.DataObject
+) -> None:
+    """Random grids (inflation too), resolutions and polylines with single points,
+    zero-length segments and points on the border: the same float as the oracle."""
+    grid, _, _ = query
+    if inflate:
+        grid = GridMap(grid.occupancy, grid.resolution, inflated=np.roll(grid.occupancy, 1, 0))
+    path = data.draw(polylines(grid))
+    assert min_clearance(grid, path) == brute_clearance(grid, path)
+
+
+def test_min_clearance_rejects_points_that_are_not_finite() -> None:
+    grid = GridMap(np.zeros((4, 4), dtype=bool))
+    with pytest.raises(InvalidParameter, match="finite"):
+        min_clearance(grid, [(0.5, 0.5), (math.nan, 1.0)])
 
 
 def test_min_clearance_far_from_everything_grows_its_window() -> None:
@@ -87,7 +150,7 @@ def test_every_plan_reports_its_clearance(query: Query) -> None:
         if not result.success:
             assert result.min_clearance_m is None and result.path_is_safe is None
             continue
-        assert result.min_clearance_m == pytest.approx(brute_clearance(grid, result.path), abs=1e-9)
+        assert result.min_clearance_m == brute_clearance(grid, result.path)
         D = applicable_safety_distance(result.options)
         if D is None:
             assert result.path_is_safe is None

@@ -19,6 +19,7 @@ MODULES = (
     "planner.algorithms",
     "planner.plan",
     "planner.lazy_table",
+    "planner.clearance",
 )
 
 

@@ -72,11 +72,16 @@ def test_warm_up_compiles_every_kernel_plan_reaches() -> None:
     assert done.returncode == 0, done.stderr[-3000:]
     report = json.loads(done.stdout.strip().splitlines()[-1])
     warm, after = report["warm"], report["after"]
-    # The entry points: every kernel planner.fast calls from Python. (Helpers called only
-    # from other kernels are compiled into their callers and need no signature of their own.)
-    called = set(re.findall(r"_k\.(\w+)\(", (REPO / "planner" / "fast.py").read_text()))
+    # The entry points: every kernel planner.fast and planner.clearance (every plan's
+    # min_clearance_m) call from Python. (Helpers called only from other kernels are
+    # compiled into their callers and need no signature of their own.)
+    called = {
+        name
+        for module in ("fast.py", "clearance.py")
+        for name in re.findall(r"_k\.(\w+)\(", (REPO / "planner" / module).read_text())
+    }
     entry_points = sorted(called & set(warm))
-    assert {"best_first", "smooth", "line_of_sight"} <= set(entry_points)
+    assert {"best_first", "smooth", "line_of_sight", "polyline_clearance"} <= set(entry_points)
     missing = [name for name in entry_points if not warm[name]]
     assert not missing, f"warm_up() left these kernels uncompiled: {missing}"
     added = {name: sorted(set(after[name]) - set(warm[name])) for name in after}
