@@ -20,6 +20,7 @@ MODULES = (
     "planner.plan",
     "planner.cancel",
     "planner.lazy_table",
+    "planner.clearance",
 )
 
 
