@@ -799,8 +799,8 @@ def test_timeline_range_grows_when_the_background_smoothing_trace_arrives(
         gate = threading.Event()
         complete = planning.complete_replay
 
-        def held(result: Any) -> Any:
-            replay = complete(result)
+        def held(result: Any, token: Any = None) -> Any:
+            replay = complete(result, token)
             gate.wait(10)
             return replay
 
