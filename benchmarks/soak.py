@@ -11,7 +11,8 @@ resident memory (its alone: the tabs are not in it) is sampled every
 Printed: memory at the start and end, the growth rate over the first and the
 second half of the run (MB/min; levelling off means the second is near 0),
 edits made, tabs dropped, tracebacks, and bytes of unfinished uploads still
-held at the end (must be 0).
+held at the end (must be 0). Exit status 1 if a tab was dropped, a traceback
+logged or upload bytes are still held.
 
 Run: ``.venv/bin/python benchmarks/soak.py [--minutes 3] [--clients 4] [--plot soak.png]``.
 """
@@ -134,6 +135,7 @@ def main(argv: list[str] | None = None) -> int:
         time.sleep(2.0)
         held = server.held_upload_bytes()
         tracebacks = server.tracebacks()
+        lost = dropped[0] + sum(not t.open for t in tabs)
         half = len(samples) // 2
         first, second = slope(samples[: half + 1]), slope(samples[half:])
         minutes = (time.monotonic() - started) / 60
@@ -143,11 +145,11 @@ def main(argv: list[str] | None = None) -> int:
         print(
             f"| {minutes:.1f} | {len(tabs)} | {edits[0]} | {samples[0][1]:.0f} MB "
             f"| {samples[-1][1]:.0f} MB | {first:+.1f} MB/min | {second:+.1f} MB/min "
-            f"| {dropped[0] + sum(not t.open for t in tabs)} | {held} | {tracebacks} |"
+            f"| {lost} | {held} | {tracebacks} |"
         )
         if args.plot:
             draw(samples, args.plot)
-        return 1 if held or tracebacks else 0
+        return 1 if lost or held or tracebacks else 0
     finally:
         stop.set()
         for tab in tabs:
