@@ -60,27 +60,13 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from iastar.data import ENV_VAR, default_movingai_dir
+from iastar.data import BUNDLED_MAPS, ENV_VAR, default_movingai_dir
 
 if TYPE_CHECKING:
     from planner.grid import GridMap
 
 REPO = Path(__file__).resolve().parent.parent
 RESULTS = REPO / "benchmarks" / "RESULTS.md"
-MOVINGAI_MAPS = (
-    "arena2",
-    "ht_chantry",
-    "AR0011SR",
-    "Aftershock",
-    "maze512-1-0",
-    "maze512-32-0",
-    "random512-10-0",
-    "random512-40-0",
-    "8room_000",
-    "64room_000",
-    "Berlin_0_512",
-    "Boston_0_256",
-)
 FULL_SEARCH_MAX_CELLS = 1000 * 1000
 """astar, theta-star and SciPy join the speed table on maps up to this many cells."""
 
@@ -158,7 +144,7 @@ def rooms_case(size: int, room: int = 50, door: int = 4, seed: int = 2) -> Case:
 
 def movingai_cases(count: int, folder: Path) -> list[Case]:
     """The ``count`` longest scenarios of each Moving AI map in ``folder``."""
-    missing = [name for name in MOVINGAI_MAPS if not (folder / f"{name}.map.scen").exists()]
+    missing = [name for name in BUNDLED_MAPS if not (folder / f"{name}.map.scen").exists()]
     if missing:
         raise SystemExit(
             f"bench_planner: {folder} lacks {', '.join(missing)} (.map + .map.scen); pass "
@@ -168,7 +154,7 @@ def movingai_cases(count: int, folder: Path) -> list[Case]:
     from maps.movingai import load_scenarios
 
     cases = []
-    for name in MOVINGAI_MAPS:
+    for name in BUNDLED_MAPS:
         grid = maps.load(folder / f"{name}.map")
         scenarios = load_scenarios(folder / f"{name}.map.scen")
         longest = sorted(scenarios, key=lambda s: s.optimal_length)[-count:]

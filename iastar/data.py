@@ -24,6 +24,22 @@ REPO = Path(__file__).resolve().parent.parent
 BUNDLED_MOVINGAI_DIR = REPO / "benchmarks" / "movingai"
 """The twelve maps and their scenarios committed with the repository."""
 
+BUNDLED_MAPS = (
+    "arena2",
+    "ht_chantry",
+    "AR0011SR",
+    "Aftershock",
+    "maze512-1-0",
+    "maze512-32-0",
+    "random512-10-0",
+    "random512-40-0",
+    "8room_000",
+    "64room_000",
+    "Berlin_0_512",
+    "Boston_0_256",
+)
+"""The names (file stems) of the twelve bundled maps: two from each of six families."""
+
 CACHE_ENV_VAR = "XDG_CACHE_HOME"
 """The XDG base-directory variable for per-user caches (``~/.cache`` when unset)."""
 

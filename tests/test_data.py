@@ -28,6 +28,9 @@ def test_default_is_the_bundled_folder_with_all_twelve_maps(
     folder = data.default_movingai_dir()
     assert folder == REPO / "benchmarks" / "movingai"
     assert len(movingai.discover(folder)) == 12
+    assert sorted(p.name.removesuffix(".map") for p in folder.glob("*.map")) == sorted(
+        data.BUNDLED_MAPS
+    )
 
 
 def test_the_environment_variable_overrides_it(

@@ -19,25 +19,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
+from iastar.data import BUNDLED_MAPS
 from planner import plan
 from planner.events import SearchStatus
 from planner.grid import Cell, GridMap
 from planner.result import PlanResult
-
-MOVINGAI_MAPS = (
-    "arena2",
-    "ht_chantry",
-    "AR0011SR",
-    "Aftershock",
-    "maze512-1-0",
-    "maze512-32-0",
-    "random512-10-0",
-    "random512-40-0",
-    "8room_000",
-    "64room_000",
-    "Berlin_0_512",
-    "Boston_0_256",
-)
 
 
 def assert_same_plan(kernel: PlanResult, reference: PlanResult) -> None:
@@ -179,14 +165,14 @@ def _check_scenarios(grid: GridMap, scenarios: list[Any], name: str) -> None:
         ), (scenario, result.metrics.length_m)
 
 
-@pytest.mark.parametrize("name", MOVINGAI_MAPS)
+@pytest.mark.parametrize("name", BUNDLED_MAPS)
 def test_kernel_astar_meets_moving_ai_optimal_lengths(movingai_dir: Path, name: str) -> None:
     grid, scenarios = _scenario_sample(movingai_dir, name, 8)
     _check_scenarios(grid, scenarios, name)
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize("name", MOVINGAI_MAPS)
+@pytest.mark.parametrize("name", BUNDLED_MAPS)
 def test_kernel_astar_meets_every_moving_ai_optimal_length(movingai_dir: Path, name: str) -> None:
     import maps
     from maps.movingai import load_scenarios

@@ -16,22 +16,9 @@ import pytest
 from oracles import MovingAIScenario, print_tolerance, read_movingai_map, read_scenarios
 
 import planner
+from iastar.data import BUNDLED_MAPS
 from planner.grid import GridMap
 
-MAPS = (
-    "arena2",
-    "ht_chantry",
-    "AR0011SR",
-    "Aftershock",
-    "maze512-1-0",
-    "maze512-32-0",
-    "random512-10-0",
-    "random512-40-0",
-    "8room_000",
-    "64room_000",
-    "Berlin_0_512",
-    "Boston_0_256",
-)
 SAMPLE_QUANTILES = (0.02, 0.2, 0.4, 0.6)
 """Where in each (bucket-sorted) file the default run takes its scenarios."""
 MAZE_QUANTILES = (0.02, 0.08, 0.16, 0.25)
@@ -61,7 +48,7 @@ def check(grid: GridMap, scenario: MovingAIScenario, engine: str) -> None:
     ), scenario
 
 
-@pytest.mark.parametrize("name", MAPS)
+@pytest.mark.parametrize("name", BUNDLED_MAPS)
 def test_sample_of_each_map_matches_the_optimal_lengths(movingai_dir: Path, name: str) -> None:
     grid, scenarios = load(movingai_dir, name)
     ordered = sorted(scenarios, key=lambda s: (s.bucket, s.optimal_length))
@@ -81,7 +68,7 @@ def test_reader_flips_rows_to_our_bottom_up_y(movingai_dir: Path) -> None:
 
 @pytest.mark.slow
 @pytest.mark.timeout(3600)  # maze512-1-0 alone has 12,120 lines; the default 300 s is too short
-@pytest.mark.parametrize("name", MAPS)
+@pytest.mark.parametrize("name", BUNDLED_MAPS)
 def test_every_scenario_matches_the_optimal_length(movingai_dir: Path, name: str) -> None:
     grid, scenarios = load(movingai_dir, name)
     for scenario in scenarios:
