@@ -12,10 +12,10 @@ import pytest
 from grid_queries import Query, queries
 from hypothesis import given
 from oracles import print_tolerance, read_movingai_map, read_scenarios
-from test_movingai_optimal import MAPS
 
 import planner
 from iastar import plugins
+from iastar.data import BUNDLED_MAPS
 from planner.protocol import ProtocolChecker
 
 REPO = Path(__file__).resolve().parents[2]
@@ -50,7 +50,7 @@ def test_jps_length_is_astars_optimum_and_expands_no_more(query: Query) -> None:
 
 def test_jps_on_the_moving_ai_sample(movingai_dir: Path) -> None:
     jps_total = astar_total = 0
-    for name in MAPS:
+    for name in BUNDLED_MAPS:
         grid = planner.GridMap(read_movingai_map(movingai_dir / f"{name}.map"))
         scenarios = read_scenarios(movingai_dir / f"{name}.map.scen", grid.height)
         for quantile in QUANTILES:
