@@ -7,7 +7,7 @@ round sums the CPU time of the ``plan`` calls per algorithm
 (``time.thread_time``: other processes' load stays out of it, their cache
 and memory contention does not). The script prints the median round per
 algorithm, its nodes expanded, the time per expansion, and a digest of
-every path (length and cells), so two code versions are checked for equal
+every answer (length, nodes expanded, path cells), so two code versions are checked for equal
 answers as well as timed. (On this sample ``best_first`` is about 89 % of
 A*'s ``plan`` time, 75 % of IA*'s, 95 % of Theta*'s, by cProfile.)
 
@@ -78,7 +78,8 @@ def main() -> None:
                 )
                 total += time.thread_time() - before
                 nodes += result.metrics.expanded
-                digest.update(repr((result.metrics.length_m, result.path)).encode())
+                measures = (result.metrics.length_m, result.metrics.expanded, result.path)
+                digest.update(repr(measures).encode())
             times[label].append(total)
             expanded[label] = nodes
             digests.setdefault(label, digest.hexdigest()[:16])
