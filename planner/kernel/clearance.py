@@ -36,6 +36,8 @@ import math
 import numpy as np
 from numba import njit
 
+from planner.kernel.segment import centre_distance, row_span
+
 
 @njit(cache=True, nogil=True)
 def segment_min(
@@ -65,36 +67,13 @@ def segment_min(
     for y in range(y_lo, y_hi + 1):
         reach = min(limit, best) + res  # shrinks as nearer centres are found
         cy = (y + 0.5) * res
-        # The part of AB with |y_P - cy| <= reach, as a parameter range [t0, t1].
-        if aby == 0.0:
-            if abs(ay - cy) > reach:
-                continue
-            t0 = 0.0
-            t1 = 1.0
-        else:
-            ta = (cy - reach - ay) / aby
-            tb = (cy + reach - ay) / aby
-            t0 = max(min(ta, tb), 0.0)
-            t1 = min(max(ta, tb), 1.0)
-            if t0 > t1:
-                continue
-        xa = ax + t0 * abx
-        xb = ax + t1 * abx
-        x_lo = max(math.floor((min(xa, xb) - reach) / res - 0.5) - 1, -1)
-        x_hi = min(math.ceil((max(xa, xb) + reach) / res - 0.5) + 1, cols - 2)
-        for x in range(x_lo, x_hi + 1):
+        near, x_lo, x_hi = row_span(ax, ay, abx, aby, cy, reach, res)
+        if not near:
+            continue
+        for x in range(max(x_lo, -1), min(x_hi, cols - 2) + 1):
             if not padded[y + 1, x + 1]:
                 continue
-            cx = (x + 0.5) * res
-            # planner.smoothing.point_segment_distances, term for term.
-            if length2 == 0.0:
-                t = 0.0
-            else:
-                t = ((cx - ax) * abx + (cy - ay) * aby) / length2
-                t = min(max(t, 0.0), 1.0)
-            dx = cx - ax - t * abx
-            dy = cy - ay - t * aby
-            d = math.sqrt(dx * dx + dy * dy)
+            d = centre_distance(ax, ay, abx, aby, length2, (x + 0.5) * res, cy)
             if d < best:
                 best = d
     return best

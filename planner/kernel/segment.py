@@ -3,7 +3,9 @@
 :class:`planner.smoothing.SegmentChecker` is the reference. The compiled
 smoothing (:mod:`planner.kernel.smoothing`), the taut smoothing
 (``planner/taut_kernel.py``) and, with ``clearance > 0``, Theta*'s line of
-sight (:func:`planner.kernel.best_first`) all decide with :func:`segment_safe`.
+sight (:func:`planner.kernel.best_first`) all decide with :func:`segment_safe`;
+its row span (:func:`row_span`) and distance (:func:`centre_distance`) also serve
+the path's clearance measure (:mod:`planner.kernel.clearance`).
 """
 
 from __future__ import annotations
@@ -54,35 +56,63 @@ def segment_safe(
     reach = D + res  # D plus one cell of slack against rounding in the range itself
     for y in range(y_lo, y_hi + 1):
         cy = (y + 0.5) * res
-        # The part of AB with |y_P - cy| <= reach, as a parameter range [t0, t1].
-        if aby == 0.0:
-            if abs(ay - cy) > reach:
-                continue
-            t0 = 0.0
-            t1 = 1.0
-        else:
-            ta = (cy - reach - ay) / aby
-            tb = (cy + reach - ay) / aby
-            t0 = max(min(ta, tb), 0.0)
-            t1 = min(max(ta, tb), 1.0)
-            if t0 > t1:
-                continue
-        xa = ax + t0 * abx
-        xb = ax + t1 * abx
-        x_lo = max(math.floor((min(xa, xb) - reach) / res - 0.5) - 1, x_box_lo)
-        x_hi = min(math.ceil((max(xa, xb) + reach) / res - 0.5) + 1, x_box_hi)
-        for x in range(x_lo, x_hi + 1):
+        near, x_lo, x_hi = row_span(ax, ay, abx, aby, cy, reach, res)
+        if not near:
+            continue
+        for x in range(max(x_lo, x_box_lo), min(x_hi, x_box_hi) + 1):
             if not is_obstacle(blocked, x, y):
                 continue
-            cx = (x + 0.5) * res
-            # The reference's expression, term for term (planner/smoothing.py).
-            if length2 == 0.0:
-                t = 0.0
-            else:
-                t = ((cx - ax) * abx + (cy - ay) * aby) / length2
-                t = min(max(t, 0.0), 1.0)
-            dx = cx - ax - t * abx
-            dy = cy - ay - t * aby
-            if not math.sqrt(dx * dx + dy * dy) > D:
+            if not centre_distance(ax, ay, abx, aby, length2, (x + 0.5) * res, cy) > D:
                 return False
     return True
+
+
+@njit(cache=True, nogil=True, inline="always")  # inlined: called per row and per cell
+def row_span(
+    ax: float, ay: float, abx: float, aby: float, cy: float, reach: float, res: float
+) -> tuple[bool, int, int]:
+    """``(near, x_lo, x_hi)``: the columns of the row at height ``cy`` that can hold a
+    centre within ``reach`` of the segment from A with step ``(abx, aby)``.
+
+    The part of AB with ``|y_P − cy| ≤ reach`` is the parameter range ``[t0, t1]``;
+    its x-extent, widened by ``reach`` and one cell each side against rounding, is
+    the span. ``near`` is False when that part is empty. Not clamped: each caller
+    clamps to its own grid.
+    """
+    if aby == 0.0:
+        if abs(ay - cy) > reach:
+            return False, 0, -1
+        t0 = 0.0
+        t1 = 1.0
+    else:
+        ta = (cy - reach - ay) / aby
+        tb = (cy + reach - ay) / aby
+        t0 = max(min(ta, tb), 0.0)
+        t1 = min(max(ta, tb), 1.0)
+        if t0 > t1:
+            return False, 0, -1
+    xa = ax + t0 * abx
+    xb = ax + t1 * abx
+    x_lo = math.floor((min(xa, xb) - reach) / res - 0.5) - 1
+    x_hi = math.ceil((max(xa, xb) + reach) / res - 0.5) + 1
+    return True, x_lo, x_hi
+
+
+@njit(cache=True, nogil=True, inline="always")
+def centre_distance(
+    ax: float, ay: float, abx: float, aby: float, length2: float, cx: float, cy: float
+) -> float:
+    """Distance from the centre ``(cx, cy)`` to the segment from A with step ``(abx, aby)``.
+
+    ``length2`` is the step's squared length. The reference's expression term for
+    term (projection clamped to ``[0, 1]``, ``t = 0`` when A = B;
+    ``planner.smoothing.point_segment_distances``), so boundary cases round alike.
+    """
+    if length2 == 0.0:
+        t = 0.0
+    else:
+        t = ((cx - ax) * abx + (cy - ay) * aby) / length2
+        t = min(max(t, 0.0), 1.0)
+    dx = cx - ax - t * abx
+    dy = cy - ay - t * aby
+    return math.sqrt(dx * dx + dy * dy)
