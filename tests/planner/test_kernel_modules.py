@@ -10,50 +10,14 @@ Read with ``ast`` (imports inside functions and under ``TYPE_CHECKING`` count):
 from __future__ import annotations
 
 import ast
-import graphlib
 from pathlib import Path
 
 import pytest
+from import_graph import find_cycle, import_graph
 
 PLANNER = Path(__file__).resolve().parents[2] / "planner"
 KERNEL = PLANNER / "kernel"
 KERNEL_MAX_LINES = 400
-
-
-def _module_name(path: Path, root: Path) -> str:
-    parts = list(path.relative_to(root.parent).with_suffix("").parts)
-    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
-
-
-def _imports(path: Path, root: Path, modules: set[str]) -> set[str]:
-    """The ``planner`` modules ``path`` imports, wherever the import statement stands."""
-    names: set[str] = set()
-    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-        if isinstance(node, ast.Import):
-            names |= {alias.name for alias in node.names}
-        elif isinstance(node, ast.ImportFrom) and node.module is not None and node.level == 0:
-            # ``from planner import fast`` imports planner.fast; ``from planner.grid import
-            # GridMap`` depends on planner.grid.
-            submodules = {f"{node.module}.{alias.name}" for alias in node.names} & modules
-            names |= submodules or {node.module}
-    return (names & modules) - {_module_name(path, root)}
-
-
-def import_graph(root: Path = PLANNER) -> dict[str, set[str]]:
-    """``planner`` module → the ``planner`` modules it imports."""
-    paths = sorted(root.rglob("*.py"))
-    modules = {_module_name(path, root) for path in paths}
-    return {_module_name(path, root): _imports(path, root, modules) for path in paths}
-
-
-def cycle(graph: dict[str, set[str]]) -> list[str] | None:
-    """One import cycle (first module repeated at the end), or None."""
-    try:
-        tuple(graphlib.TopologicalSorter(graph).static_order())
-    except graphlib.CycleError as error:
-        found: list[str] = error.args[1]
-        return found
-    return None
 
 
 def test_the_cycle_finder_finds_a_cycle_hidden_in_a_function(tmp_path: Path) -> None:
@@ -68,15 +32,15 @@ def test_the_cycle_finder_finds_a_cycle_hidden_in_a_function(tmp_path: Path) -> 
     )
     graph = import_graph(package)
     assert graph["planner.kernel.heap"] == {"planner.kernel.loop"}
-    found = cycle(graph)
+    found = find_cycle(graph)
     assert found is not None and set(found) == {"planner.kernel.loop", "planner.kernel.heap"}
-    assert cycle({"a": {"b"}, "b": set()}) is None
+    assert find_cycle({"a": {"b"}, "b": set()}) is None
 
 
 def test_planner_modules_import_no_cycle() -> None:
-    graph = import_graph()
+    graph = import_graph(PLANNER)
     assert "planner.kernel.loop" in graph and "planner.fast" in graph
-    found = cycle(graph)
+    found = find_cycle(graph)
     assert found is None, f"import cycle: {' → '.join(found or [])}"
 
 
