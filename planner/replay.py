@@ -157,8 +157,6 @@ def post_search_events(
         k=options.get("k", 1.0),
         D=options.get("D"),
     )
-    if cancel is None:
-        return list(events)
     rebuilt: list[Event] = []
     for event in events:
         check_cancel(cancel)

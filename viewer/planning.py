@@ -15,7 +15,6 @@ from typing import Any
 import maps
 import planner
 import planner.params
-from planner.cancel import PlanCancelled
 from planner.errors import PlannerError
 from planner.grid import GridMap
 from planner.replay import Replay, rebuilds_post_search
@@ -83,8 +82,6 @@ def run_plan(
         )
     except PlannerError as error:
         raise refusal(str(error)) from None
-    except PlanCancelled:
-        raise Cancelled from None
     if token is not None and token.cancelled:
         raise Cancelled
     return result
@@ -125,10 +122,7 @@ def complete_replay(result: PlanResult, token: Token | None = None) -> Replay:
     Cancelled
         ``token`` was cancelled while the smoothing steps were rebuilt.
     """
-    try:
-        return Replay.from_result(result, cancel=None if token is None else token.flag)
-    except PlanCancelled:
-        raise Cancelled from None
+    return Replay.from_result(result, cancel=None if token is None else token.flag)
 
 
 def recorded(

@@ -16,15 +16,16 @@ from collections.abc import Callable
 from concurrent.futures import Future
 from typing import Any, TypeVar
 
-from planner.cancel import CancelFlag
+from planner.cancel import CancelFlag, PlanCancelled
 
 log = logging.getLogger(__name__)
 
 T = TypeVar("T")
 
 
-class Cancelled(Exception):
-    """The job was cancelled by a newer one in its lane (or by closing the runner)."""
+Cancelled = PlanCancelled
+"""The job was cancelled by a newer one in its lane (or by closing the runner). It is the
+planner's own exception: a plan stopped by its token's ``flag`` raises it already."""
 
 
 class Token:

@@ -84,6 +84,11 @@ def assert_logs_equal(kernel: EventLog | None, events: list[Event]) -> None:
     assert kernel.kind.dtype == np.int8 and kernel.cell.dtype == np.int32
 
 
+def _outcome(search: Any) -> tuple[Any, ...]:
+    """Status, raw path and counts of a kernel search or a ``SearchFinished`` event."""
+    return (search.status, search.raw_path, search.expanded, search.generated)
+
+
 def assert_records_equal(kernel: SearchRecord, reference: SearchRecord) -> None:
     assert len(kernel) == len(reference)
     np.testing.assert_array_equal(kernel.cell_array, reference.cell_array)
@@ -308,21 +313,11 @@ def check_theta_agreement(
     }
     found = kernel_theta_star(grid, start, goal, want_record=True, want_log=True, **options)
     assert_logs_equal(found.log, events)
-    assert (found.status, found.raw_path, found.expanded, found.generated) == (
-        finished.status,
-        finished.raw_path,
-        finished.expanded,
-        finished.generated,
-    )
+    assert _outcome(found) == _outcome(finished)
     assert found.record is not None
     assert_records_equal(found.record, SearchRecord.from_events(grid.shape, events))
     lean = kernel_theta_star(grid, start, goal, want_record=False, **options)
-    assert (lean.status, lean.raw_path, lean.expanded, lean.generated) == (
-        found.status,
-        found.raw_path,
-        found.expanded,
-        found.generated,
-    )
+    assert _outcome(lean) == _outcome(found)
     assert found.log is not None
     return found.log
 
